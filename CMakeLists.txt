@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(hmps LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra)
+
+find_package(OpenMP REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+
+# engine/: the pure simulation library (no I/O, no printing, no graphics).
+file(GLOB ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/*.cpp)
+add_library(hmps_engine STATIC ${ENGINE_SOURCES})
+target_include_directories(hmps_engine PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(hmps_engine PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen)
+
+# app/: scene files, command line, run loop and outputs. main.cpp is kept out of the
+# library so the tests can drive everything else in-process.
+file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.cpp)
+list(REMOVE_ITEM APP_SOURCES ${CMAKE_SOURCE_DIR}/app/main.cpp)
+add_library(hmps_app STATIC ${APP_SOURCES})
+target_link_libraries(hmps_app PUBLIC hmps_engine tomlplusplus::tomlplusplus)
+
+add_executable(hmps app/main.cpp)
+target_link_libraries(hmps PRIVATE hmps_app)
+
+include(CTest)
+if(BUILD_TESTING)
+  find_package(Catch2 2 REQUIRED)
+  include(Catch)
+  file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+  add_executable(hmps_tests ${TEST_SOURCES})
+  target_link_libraries(hmps_tests PRIVATE hmps_app Catch2::Catch2)
+  target_compile_definitions(hmps_tests PRIVATE
+    HMPS_EXECUTABLE="$<TARGET_FILE:hmps>"
+    HMPS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(hmps_tests hmps)
+  catch_discover_tests(hmps_tests)
+endif()

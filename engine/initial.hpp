@@ -1,0 +1,33 @@
+// Initial conditions. Each edits a state and ends with finish_state_edit(), so fixed
+// degrees of freedom stay at rest and forces match the new configuration.
+#pragma once
+
+#include "state.hpp"
+
+#include <cstdint>
+
+namespace hmps {
+
+void set_uniform_velocity(const Model& model, State& state, const double velocity[3]);
+
+// Rigid rotation with angular velocity omega (rad/s, vector) about the point center.
+void set_rigid_spin(const Model& model, State& state, const double omega[3], const double center[3]);
+
+// v_z = V0 f(x - x0)/f(L): first Euler-Bernoulli cantilever mode, kL = 1.875104 (§8).
+void set_cantilever_mode(const Model& model, State& state, double clamp_x, double length,
+                         double tip_velocity);
+
+// Rigid rotation of the reference configuration by angle (rad) about axis through center.
+void set_rigid_rotation(const Model& model, State& state, const double axis[3], double angle,
+                        const double center[3]);
+
+struct RandomPerturbation {
+    std::uint64_t seed = 1;
+    double displacement = 0.0;     // m, uniform in [-a, a] per component
+    double velocity = 0.0;         // m/s
+    double rotation = 0.0;         // rad, director tilt per tangent component
+    double angular_velocity = 0.0; // rad/s
+};
+void add_random_perturbation(const Model& model, State& state, const RandomPerturbation& p);
+
+} // namespace hmps

@@ -1,0 +1,75 @@
+// The immutable Model: everything built once from a scene (reference geometry, stencils and
+// their weights, masses, material, supports). Flat arrays, indexed by master or slave.
+#pragma once
+
+#include "geometry.hpp"
+
+#include <vector>
+
+namespace hmps {
+
+enum class Rotations { small, finite }; // FORMULATION.md §5
+enum class Support : unsigned char { free, pin, clamp };
+
+struct Material {
+    double young = 0.0;   // Pa
+    double poisson = 0.0; // -
+    double density = 0.0; // kg/m^3
+};
+
+struct ModelSettings {
+    double thickness = 0.0; // m
+    Material material;
+    Rotations rotations = Rotations::small;
+    // I' = rho A max(h^3/12, h dx^2/12) (FORMULATION.md §6) instead of rho A h^3/12.
+    bool rotary_inertia_scaling = false;
+    double small_rotation_bound = 0.3; // rad: largest |theta| the small model accepts
+    std::vector<Support> support;     // per master; empty means all free
+};
+
+struct Model {
+    int masters = 0, slaves = 0;
+    Rotations rotations = Rotations::small;
+    double thickness = 0.0, spacing = 0.0;
+    Material material;
+    bool rotary_inertia_scaled = false;
+    double small_rotation_bound = 0.3;
+
+    // Stiffness per unit reference area (FORMULATION.md §4).
+    double membrane_stiffness = 0.0; // E h / (1 - nu^2)
+    double shear_stiffness = 0.0;    // k_s G h
+    double bending_stiffness = 0.0;  // E h^3 / (12 (1 - nu^2))
+
+    // Masters (3 per master unless noted).
+    std::vector<double> reference_position, reference_director, tangent1, tangent2;
+    std::vector<double> mass, rotary_inertia;                   // 1 per master
+    std::vector<double> inverse_mass, inverse_rotary_inertia;   // 1 per master, 0 where fixed
+    std::vector<Support> support;                               // 1 per master
+
+    // Slaves at bond midpoints (FORMULATION.md §2-3). Stencil entries in CSR form.
+    std::vector<int> stencil_offset;    // slaves + 1
+    std::vector<int> stencil_master;    // per entry
+    std::vector<double> stencil_weight; // 2 per entry: B_j = A^-1 X_j
+    std::vector<double> slave_area;     // a_s (m^2)
+    // Constant part of the surface gradient (3x2, column-major): sum_j s_j B_j^T for the
+    // periodic image shifts s_j of the stencil; zero without periodic seams.
+    std::vector<double> gradient_shift;  // 6 per slave
+    std::vector<double> metric0;         // 3 per slave: G0^T G0 as (11, 22, 12)
+    std::vector<double> shear0;          // 2 per slave: G0^T D_s0
+    std::vector<double> curvature0;      // 3 per slave: sym(G0^T H0) as (11, 22, 12)
+    std::vector<double> slave_tangent;   // 6 per slave: reference frame t1, t2 of the slave
+
+    // Master -> stencil-entry lists, so forces are gathered in a fixed order (no atomics,
+    // identical results for any thread count).
+    std::vector<int> gather_offset; // masters + 1
+    std::vector<int> gather_entry;  // stencil entry index
+    std::vector<int> entry_slave;   // slave of each stencil entry
+
+    double total_area() const;
+    double total_mass() const;
+};
+
+// Throws std::invalid_argument naming the offending setting.
+Model build_model(const ShellGeometry& geometry, const ModelSettings& settings);
+
+} // namespace hmps

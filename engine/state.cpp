@@ -1,0 +1,58 @@
+#include "state.hpp"
+
+#include "director.hpp"
+#include "forces.hpp"
+
+#include <algorithm>
+
+namespace hmps {
+
+State make_rest_state(const Model& model) {
+    const int n = model.masters;
+    State state;
+    state.position = model.reference_position;
+    state.velocity.assign(3 * n, 0.0);
+    state.director = model.reference_director;
+    if (model.rotations == Rotations::small) {
+        state.theta.assign(2 * n, 0.0);
+        state.theta_rate.assign(2 * n, 0.0);
+    } else {
+        state.angular_velocity.assign(3 * n, 0.0);
+    }
+    state.force.assign(3 * n, 0.0);
+    state.director_force.assign(3 * n, 0.0);
+    state.slave_energy.assign(3 * model.slaves, 0.0);
+    state.slave_work.assign(15 * model.slaves, 0.0);
+    compute_forces(model, state);
+    return state;
+}
+
+void finish_state_edit(const Model& model, State& state) {
+    for (int i = 0; i < model.masters; ++i) {
+        if (model.support[i] != Support::free) {
+            std::copy_n(&model.reference_position[3 * i], 3, &state.position[3 * i]);
+            std::fill_n(&state.velocity[3 * i], 3, 0.0);
+        }
+        const bool clamped = model.support[i] == Support::clamp;
+        if (model.rotations == Rotations::small) {
+            if (clamped) {
+                std::fill_n(&state.theta[2 * i], 2, 0.0);
+                std::fill_n(&state.theta_rate[2 * i], 2, 0.0);
+            }
+            director::director_from_theta(model, state, i);
+        } else {
+            double* d = &state.director[3 * i];
+            double* w = &state.angular_velocity[3 * i];
+            if (clamped) {
+                std::copy_n(&model.reference_director[3 * i], 3, d);
+                std::fill_n(w, 3, 0.0);
+            }
+            // Keep w perpendicular to d: a spin about the director itself carries no energy.
+            const double along = d[0] * w[0] + d[1] * w[1] + d[2] * w[2];
+            for (int k = 0; k < 3; ++k) w[k] -= along * d[k];
+        }
+    }
+    compute_forces(model, state);
+}
+
+} // namespace hmps

@@ -1,0 +1,32 @@
+// The State that steps: positions, velocities, directors and their rates, time, plus the
+// forces and per-slave energies derived from them (valid after compute_forces()).
+#pragma once
+
+#include "model.hpp"
+
+#include <vector>
+
+namespace hmps {
+
+struct State {
+    double time = 0.0;
+    long long step = 0;
+    std::vector<double> position, velocity; // 3 per master
+    std::vector<double> director;           // 3 per master, unit
+    std::vector<double> angular_velocity;   // 3 per master, finite model only (perpendicular to d)
+    std::vector<double> theta, theta_rate;  // 2 per master, small model only (reference tangent frame)
+
+    std::vector<double> force;          // 3 per master: -dU/dr
+    std::vector<double> director_force; // 3 per master: -dU/dd
+    std::vector<double> slave_energy;   // 3 per slave: membrane, shear, bending (J)
+    std::vector<double> slave_work;     // 15 per slave: dU/d(g1, g2, h1, h2) and director term
+};
+
+// At rest in the reference configuration, forces computed.
+State make_rest_state(const Model& model);
+
+// Directors from theta (small model); zeroes velocities of fixed degrees of freedom and
+// recomputes forces. Call after editing a state by hand.
+void finish_state_edit(const Model& model, State& state);
+
+} // namespace hmps
