@@ -1,0 +1,113 @@
+// Shared helpers for the engine's physics tests: plate models and the linearised system.
+#pragma once
+
+#include "engine/diagnostics.hpp"
+#include "engine/forces.hpp"
+#include "engine/geometry.hpp"
+#include "engine/initial.hpp"
+#include "engine/integrator.hpp"
+#include "engine/model.hpp"
+#include "engine/state.hpp"
+
+#include <Eigen/Dense>
+
+#include <vector>
+
+namespace hmps::test {
+
+struct PlateSpec {
+    double size_x = 1.0, size_y = 1.0, spacing = 0.125;
+    double thickness = 0.05;
+    Material material{1.0e6, 0.3, 1000.0};
+    Rotations rotations = Rotations::small;
+    bool periodic = false;
+    bool clamp_x_min = false;
+};
+
+inline Model plate_model(const PlateSpec& p) {
+    RectangleSpec rectangle{p.size_x, p.size_y, p.spacing, p.periodic, p.periodic};
+    const ShellGeometry geometry = make_rectangle(rectangle);
+    ModelSettings settings;
+    settings.thickness = p.thickness;
+    settings.material = p.material;
+    settings.rotations = p.rotations;
+    if (p.clamp_x_min) {
+        settings.support.assign(geometry.masters(), Support::free);
+        for (int i : select_edge(geometry, Edge::x_min)) settings.support[i] = Support::clamp;
+    }
+    return build_model(geometry, settings);
+}
+
+// Generalised coordinates of the small-rotation model at a state: r (3 per master)
+// then theta (2 per master); forces are (f, (dd/dtheta)^T g).
+inline Eigen::VectorXd generalised_force(const Model& model, State& state) {
+    compute_forces(model, state);
+    const int n = model.masters;
+    Eigen::VectorXd q(5 * n);
+    for (int i = 0; i < 3 * n; ++i) q[i] = state.force[i];
+    for (int i = 0; i < n; ++i) {
+        const double t = state.theta[2 * i], u = state.theta[2 * i + 1];
+        const double c = std::sqrt(1.0 - t * t - u * u);
+        const double* t1 = &model.tangent1[3 * i];
+        const double* t2 = &model.tangent2[3 * i];
+        const double* D = &model.reference_director[3 * i];
+        const double* g = &state.director_force[3 * i];
+        double a = 0, b = 0;
+        for (int k = 0; k < 3; ++k) {
+            a += (t1[k] - t / c * D[k]) * g[k];
+            b += (t2[k] - u / c * D[k]) * g[k];
+        }
+        q[3 * n + 2 * i] = a;
+        q[3 * n + 2 * i + 1] = b;
+    }
+    return q;
+}
+
+inline void perturb_coordinate(const Model& model, State& state, int dof, double amount) {
+    const int n = model.masters;
+    if (dof < 3 * n) {
+        state.position[dof] += amount;
+        return;
+    }
+    state.theta[dof - 3 * n] += amount;
+    const int i = (dof - 3 * n) / 2;
+    const double t = state.theta[2 * i], u = state.theta[2 * i + 1];
+    const double c = std::sqrt(1.0 - t * t - u * u);
+    for (int k = 0; k < 3; ++k)
+        state.director[3 * i + k] = t * model.tangent1[3 * i + k] + u * model.tangent2[3 * i + k] +
+                                    c * model.reference_director[3 * i + k];
+}
+
+// Stiffness K = -d(generalised force)/dq at the rest state, by central differences of the
+// exact forces (small-rotation model), symmetrised.
+inline Eigen::MatrixXd rest_stiffness(const Model& model) {
+    const int dofs = 5 * model.masters;
+    const double step = 1e-6 * model.spacing;
+    Eigen::MatrixXd K(dofs, dofs);
+    const State rest = make_rest_state(model);
+    for (int a = 0; a < dofs; ++a) {
+        const double h = a < 3 * model.masters ? step : 1e-6;
+        State plus = rest, minus = rest;
+        perturb_coordinate(model, plus, a, h);
+        perturb_coordinate(model, minus, a, -h);
+        K.col(a) = -(generalised_force(model, plus) - generalised_force(model, minus)) / (2 * h);
+    }
+    return 0.5 * (K + K.transpose());
+}
+
+// Squared angular frequencies of the free (unconstrained) linearised system, ascending.
+inline Eigen::VectorXd squared_frequencies(const Model& model) {
+    const Eigen::MatrixXd K = rest_stiffness(model);
+    const int n = model.masters;
+    Eigen::VectorXd inverse_sqrt_mass(5 * n);
+    for (int i = 0; i < n; ++i) {
+        for (int k = 0; k < 3; ++k) inverse_sqrt_mass[3 * i + k] = 1.0 / std::sqrt(model.mass[i]);
+        for (int k = 0; k < 2; ++k)
+            inverse_sqrt_mass[3 * n + 2 * i + k] = 1.0 / std::sqrt(model.rotary_inertia[i]);
+    }
+    const Eigen::MatrixXd scaled =
+        inverse_sqrt_mass.asDiagonal() * K * inverse_sqrt_mass.asDiagonal();
+    return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(scaled, Eigen::EigenvaluesOnly).eigenvalues();
+}
+
+} // namespace hmps::test
