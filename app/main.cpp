@@ -1,0 +1,24 @@
+// The hmps executable: everything lives in hmps_app; this only guards against crashes.
+#include "cli.hpp"
+
+#include <exception>
+#include <iostream>
+#include <new>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+int main(int argc, char** argv) {
+    try {
+        const std::vector<std::string> arguments(argv + 1, argv + argc);
+        return hmps::run_command_line(arguments, std::cout, std::cerr,
+                                      ::isatty(STDERR_FILENO) == 1);
+    } catch (const std::bad_alloc&) {
+        std::cerr << "hmps: error: out of memory\n";
+    } catch (const std::exception& error) {
+        std::cerr << "hmps: internal error: " << error.what() << "\n";
+    } catch (...) {
+        std::cerr << "hmps: internal error: unknown exception\n";
+    }
+    return hmps::exit_internal;
+}

@@ -1,0 +1,147 @@
+#include "output.hpp"
+
+#include "errors.hpp"
+#include "json_writer.hpp"
+#include "number_format.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <unistd.h>
+
+namespace hmps {
+namespace fs = std::filesystem;
+
+std::string timeseries_csv(const Timeseries& timeseries) {
+    std::string text;
+    for (std::size_t c = 0; c < timeseries.columns.size(); ++c)
+        text += (c == 0 ? "" : ",") + timeseries.columns[c];
+    text += '\n';
+    for (std::size_t r = 0; r < timeseries.rows(); ++r) {
+        const std::span<const double> row = timeseries.row(r);
+        for (std::size_t c = 0; c < row.size(); ++c) {
+            if (c > 0) text += ',';
+            text += format_number(row[c], "%.10g");
+        }
+        text += '\n';
+    }
+    return text;
+}
+
+std::string summary_json(const RunSummary& s) {
+    JsonWriter json;
+    json.begin_object();
+    json.key("scene").value(s.scene);
+    json.key("status").value(s.ok ? "ok" : "failed");
+    json.key("message").value(s.message);
+    json.key("masters").value(s.masters);
+    json.key("slaves").value(s.slaves);
+    json.key("spacing").value(s.spacing);
+    json.key("spacing_requested").value(s.spacing_requested);
+    json.key("cells").begin_array().value(s.cells[0]).value(s.cells[1]).end_array();
+    json.key("steps").value(s.steps);
+    json.key("dt").value(s.dt);
+    json.key("dt_stable").value(s.dt_stable);
+    json.key("safety").value(s.safety);
+    json.key("rotations").value(s.rotations);
+    json.key("rotary_inertia_scaling").value(s.rotary_inertia_scaling);
+    json.key("threads").value(s.threads);
+    json.key("duration").value(s.duration);
+    json.key("time_reached").value(s.time_reached);
+    json.key("wall_s").value(s.wall_s);
+    json.key("master_steps_per_s").value(s.master_steps_per_s);
+    json.key("energy_rel_error_max").value(s.energy_rel_error_max);
+    json.key("energy_initial").value(s.energy_initial);
+    json.key("probes").begin_object();
+    for (const ProbeSummary& p : s.probes) {
+        json.key(p.name).begin_object();
+        json.key("master").value(p.master);
+        json.key("reference").value(std::span<const double>(p.reference));
+        json.key("displacement").value(std::span<const double>(p.displacement));
+        json.key("first_peak");
+        if (p.first_peak) {
+            json.begin_object();
+            json.key("value").value(p.first_peak->value);
+            json.key("time").value(p.first_peak->time);
+            json.end_object();
+        } else {
+            json.null();
+        }
+        json.key("half_period_s");
+        if (p.half_period)
+            json.value(*p.half_period);
+        else
+            json.null();
+        json.key("zero_crossings").value(p.zero_crossings);
+        json.end_object();
+    }
+    json.end_object();
+    json.end_object();
+    return json.str();
+}
+
+void prepare_output_directory(const fs::path& directory) {
+    const auto fail = [&](const std::string& what) {
+        throw InputError("--out " + directory.string() + ": " + what +
+                         "; allowed: a directory that can be created and written");
+    };
+    std::error_code error;
+    if (fs::exists(directory, error) && !fs::is_directory(directory, error))
+        fail("exists and is not a directory");
+    fs::create_directories(directory, error);
+    if (error) fail("cannot create the directory: " + error.message());
+    if (::access(directory.c_str(), W_OK) != 0)
+        fail(std::string("cannot write there: ") + std::strerror(errno));
+}
+
+namespace {
+
+// The whole content to path, flushed to disk; false (errno set) on any failure.
+bool write_completely(const fs::path& path, const std::string& content) {
+    std::FILE* file = std::fopen(path.c_str(), "wb");
+    if (!file) return false;
+    bool ok = std::fwrite(content.data(), 1, content.size(), file) == content.size();
+    ok = ok && std::fflush(file) == 0 && ::fsync(::fileno(file)) == 0;
+    const int saved_errno = errno;
+    ok = std::fclose(file) == 0 && ok;
+    if (!ok && errno == 0) errno = saved_errno;
+    return ok;
+}
+
+} // namespace
+
+void write_files(const fs::path& directory, const std::vector<OutputFile>& files) {
+    std::vector<fs::path> temporaries;
+    const auto discard_temporaries = [&] {
+        std::error_code ignored;
+        for (const fs::path& path : temporaries)
+            fs::remove(path, ignored);
+    };
+    for (const OutputFile& file : files) {
+        const fs::path temporary = directory / (file.name + ".tmp");
+        if (!write_completely(temporary, file.content)) {
+            const std::string reason = std::strerror(errno);
+            // Remove a partial temporary we made, never something that was there before.
+            std::error_code ignored;
+            if (fs::is_regular_file(temporary, ignored)) fs::remove(temporary, ignored);
+            discard_temporaries();
+            throw InputError(temporary.string() + ": cannot write " + file.name + ": " + reason +
+                             " (earlier results left untouched)");
+        }
+        temporaries.push_back(temporary);
+    }
+    for (std::size_t i = 0; i < files.size(); ++i)
+        if (std::rename(temporaries[i].c_str(), (directory / files[i].name).c_str()) != 0) {
+            const std::string reason = std::strerror(errno);
+            discard_temporaries();
+            throw InputError((directory / files[i].name).string() + ": cannot replace: " + reason);
+        }
+}
+
+void write_run_outputs(const fs::path& directory, const Timeseries& timeseries,
+                       const RunSummary& summary) {
+    write_files(directory, {{"timeseries.csv", timeseries_csv(timeseries)},
+                            {"summary.json", summary_json(summary)}});
+}
+
+} // namespace hmps

@@ -1,0 +1,71 @@
+// The registry of scene keys: every key is declared here once (type, unit, default, allowed
+// values, description). The scene reader validates through it, `hmps keys` prints it and
+// scenes/README.md embeds that printout, so the documentation cannot drift from the reader.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace hmps {
+
+enum class ValueKind { number, integer, boolean, string, choice, vec2, vec3, table };
+
+// One end of an allowed interval.
+struct Limit {
+    double value = 0.0;
+    bool inclusive = true;
+};
+
+enum class Presence {
+    required,    // must be given
+    defaulted,   // default_value is the TOML value used when the key is absent
+    derived,     // default_value says how the value follows from other keys
+    alternative, // may be absent; `rule` states how it pairs with its alternatives
+};
+
+struct KeySpec {
+    std::string_view path; // dotted, relative to its KeyTable: "shell.spacing", "box.min"
+    ValueKind kind = ValueKind::number;
+    std::string_view unit = ""; // SI; "-" for dimensionless
+    Presence presence = Presence::required;
+    std::string_view default_value = "";
+    std::optional<Limit> min = {}, max = {}; // numbers, integers and each vector component
+    std::span<const std::string_view> choices = {};
+    std::string_view rule = "";     // a further condition, part of "allowed"
+    std::string_view only_for = ""; // [initial] keys: the initial type that uses the key
+    std::string_view description = "";
+};
+
+struct KeyTable {
+    // Empty for the scene's ordinary tables; "constraint" or "probe" for the keys of each
+    // entry of that array of tables.
+    std::string_view array;
+    std::string_view heading; // Markdown line printed above the table
+    std::span<const KeySpec> keys;
+};
+
+const KeyTable& scene_key_table();
+const KeyTable& constraint_key_table();
+const KeyTable& probe_key_table();
+
+// Nullptr when the table has no such key. With only_for empty, any variant of the key matches.
+const KeySpec* find_key(const KeyTable& table, std::string_view path,
+                        std::string_view only_for = {});
+// The key the reader relies on; a missing one is a programming error (std::logic_error).
+const KeySpec& key_spec(const KeyTable& table, std::string_view path,
+                        std::string_view only_for = {});
+// True when some key of the table lies below this dotted prefix ("shell", "box").
+bool is_key_prefix(const KeyTable& table, std::string_view prefix);
+
+// The known key or table name closest to a mistyped one, or empty when nothing is close.
+std::string closest_key(const KeyTable& table, std::string_view typed);
+
+// What a key accepts, for error messages and the documentation: "0 < x <= 1".
+std::string allowed_values(const KeySpec& spec);
+
+// Every key table as Markdown, as printed by `hmps keys`.
+std::string keys_markdown();
+
+} // namespace hmps

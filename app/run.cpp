@@ -1,0 +1,145 @@
+#include "run.hpp"
+
+#include "errors.hpp"
+#include "number_format.hpp"
+
+#include "engine/diagnostics.hpp"
+#include "engine/integrator.hpp"
+
+#include <cmath>
+
+namespace hmps {
+
+Run::Run(Model model, State state, std::vector<Probe> probes, const RunSettings& settings)
+    : model_(std::move(model)), state_(std::move(state)), probes_(std::move(probes)),
+      settings_(settings), histories_(probes_.size()) {
+    timeseries_.columns = {"time",
+                           "kinetic_translational",
+                           "kinetic_rotational",
+                           "membrane",
+                           "shear",
+                           "bending",
+                           "total",
+                           "energy_rel_error",
+                           "linear_x",
+                           "linear_y",
+                           "linear_z",
+                           "angular_x",
+                           "angular_y",
+                           "angular_z",
+                           "max_rotation"};
+    for (const Probe& probe : probes_)
+        for (const char* axis : {"_ux", "_uy", "_uz"})
+            timeseries_.columns.push_back(probe.name + axis);
+    initial_energy_ = energies(model_, state_).total();
+    record_step();
+    record_sample();
+    samples_taken_ = 1;
+}
+
+long long Run::steps_to_reach(double end_time) const {
+    if (end_time <= 0.0) return 0;
+    // The 1e-9 keeps a duration that is a whole number of steps from gaining one more
+    // step through round-off in end_time / dt.
+    return static_cast<long long>(std::ceil(end_time / settings_.dt - 1e-9));
+}
+
+void Run::advance_to(double end_time) {
+    if (!initial_state_checked_) {
+        initial_state_checked_ = true;
+        check();
+    }
+    const long long end_step = steps_to_reach(end_time);
+    while (state_.step < end_step) {
+        step(model_, state_, settings_.dt);
+        record_step();
+        const double next_sample_time =
+            static_cast<double>(samples_taken_) * settings_.output_interval;
+        const bool sample_due = state_.time >= next_sample_time - 1e-6 * settings_.dt;
+        if (sample_due) {
+            record_sample();
+            // Skip sample times already passed when the interval is shorter than dt.
+            const double passed = std::floor(state_.time / settings_.output_interval + 1e-9);
+            samples_taken_ = std::max(samples_taken_ + 1, static_cast<long long>(passed) + 1);
+        }
+        if (sample_due || state_.step % settings_.check_interval == 0) check();
+    }
+}
+
+void Run::record_step() {
+    step_times_.push_back(state_.time);
+    for (std::size_t p = 0; p < probes_.size(); ++p) {
+        const std::size_t z = 3 * static_cast<std::size_t>(probes_[p].master) + 2;
+        histories_[p].displacement_z.push_back(state_.position[z] - model_.reference_position[z]);
+        histories_[p].velocity_z.push_back(state_.velocity[z]);
+    }
+}
+
+double Run::energy_error(double total) const {
+    return initial_energy_ == 0.0 ? 0.0
+                                  : std::abs(total - initial_energy_) / std::abs(initial_energy_);
+}
+
+void Run::record_sample() {
+    const Energies e = energies(model_, state_);
+    const Momenta p = momenta(model_, state_);
+    const double error = energy_error(e.total());
+    max_energy_error_ = std::max(max_energy_error_, error);
+    std::vector<double>& row = timeseries_.values;
+    for (double value :
+         {state_.time, e.kinetic_translational, e.kinetic_rotational, e.membrane, e.shear,
+          e.bending, e.total(), error, p.linear[0], p.linear[1], p.linear[2], p.angular[0],
+          p.angular[1], p.angular[2], max_rotation(model_, state_).value})
+        row.push_back(value);
+    for (const Probe& probe : probes_) {
+        double u[3];
+        displacement(model_, state_, probe.master, u);
+        row.insert(row.end(), u, u + 3);
+    }
+    last_sample_step_ = state_.step;
+}
+
+void Run::check() {
+    const Health health = check_health(model_, state_);
+    if (health.trouble == Trouble::not_finite)
+        fail("non-finite state at " + master_text(health.master) +
+             ": the step is unstable; lower time.safety (now " + format_number(settings_.safety) +
+             ")");
+    if (health.trouble == Trouble::rotation_bound)
+        fail("|theta| = " + format_number(health.value) + " rad at " + master_text(health.master) +
+             " passed the small-rotation model's bound model.theta_max = " +
+             format_number(model_.small_rotation_bound) +
+             " rad; use model.rotations = \"finite\" or a smaller load");
+    const double total = energies(model_, state_).total();
+    const double error = energy_error(total);
+    max_energy_error_ = std::max(max_energy_error_, error);
+    if (initial_energy_ > 0.0 && error > settings_.energy_growth) {
+        // The fastest master is where a growing instability shows first.
+        int fastest = 0;
+        double fastest_speed = -1.0;
+        for (int i = 0; i < model_.masters; ++i) {
+            const double* v = &state_.velocity[3 * static_cast<std::size_t>(i)];
+            const double speed = std::hypot(v[0], v[1], v[2]);
+            if (speed > fastest_speed) fastest = i, fastest_speed = speed;
+        }
+        fail("total energy drifted by " + format_number(100.0 * error) + " % of the initial " +
+             format_number(initial_energy_) + " J (limit checks.energy_growth = " +
+             format_number(settings_.energy_growth) + "), fastest at " + master_text(fastest) +
+             "; lower time.safety (now " + format_number(settings_.safety) + ")");
+    }
+}
+
+std::string Run::master_text(int master) const {
+    const double* x = &model_.reference_position[3 * static_cast<std::size_t>(master)];
+    return "master " + std::to_string(master) + " (reference " + format_number(x[0]) + ", " +
+           format_number(x[1]) + ", " + format_number(x[2]) + " m)";
+}
+
+void Run::fail(const std::string& what) {
+    // The failing state goes into the timeseries, so the output shows what went wrong.
+    if (last_sample_step_ != state_.step) record_sample();
+    throw NumericalFailure("step " + std::to_string(state_.step) +
+                           ", t = " + format_number(state_.time) + " s: " + what);
+}
+
+} // namespace hmps

@@ -1,0 +1,74 @@
+// A run in progress: owns the model, the state, the probes and everything recorded, and
+// advances in any number of calls (the command line to the end, a renderer frame by frame).
+#pragma once
+
+#include "scene_setup.hpp"
+#include "timeseries.hpp"
+
+#include "engine/state.hpp"
+
+#include <vector>
+
+namespace hmps {
+
+struct RunSettings {
+    double dt = 0.0;              // s, fixed for the whole run
+    double output_interval = 0.0; // s between timeseries samples (> 0)
+    int check_interval = 10;      // steps between health checks
+    double energy_growth = 0.05;  // largest accepted |E - E0| / |E0|
+    double safety = 0.9;          // time.safety, named in failure messages
+};
+
+// Every step's probe u_z and v_z: cheap to keep, and enough to find peaks and periods.
+struct ProbeHistory {
+    std::vector<double> displacement_z, velocity_z;
+};
+
+class Run {
+  public:
+    // Records the t = 0 sample. The initial state is checked by the first advance_to().
+    Run(Model model, State state, std::vector<Probe> probes, const RunSettings& settings);
+
+    // Steps with the fixed dt until the step count reaches steps_to_reach(end_time), checking
+    // health every settings.check_interval steps and at every sample. Throws
+    // NumericalFailure (one line: step, time, what, where, what to change); everything
+    // recorded up to and including the failing state stays available.
+    void advance_to(double end_time);
+    // The first step count whose time is not before end_time (up to round-off): the run
+    // never stops short of end_time nor overshoots it by a whole step.
+    long long steps_to_reach(double end_time) const;
+    // Throws NumericalFailure when the current state is unhealthy or the energy drifted.
+    void check();
+
+    const Model& model() const { return model_; }
+    const State& state() const { return state_; }
+    const std::vector<Probe>& probes() const { return probes_; }
+    const RunSettings& settings() const { return settings_; }
+    const Timeseries& timeseries() const { return timeseries_; }
+    const std::vector<double>& step_times() const { return step_times_; } // index = step
+    const ProbeHistory& probe_history(std::size_t probe) const { return histories_[probe]; }
+    double initial_energy() const { return initial_energy_; }
+    double max_energy_error() const { return max_energy_error_; } // over checks and samples
+
+  private:
+    void record_step();
+    void record_sample();
+    double energy_error(double total) const;
+    [[noreturn]] void fail(const std::string& what);
+    std::string master_text(int master) const;
+
+    Model model_;
+    State state_;
+    std::vector<Probe> probes_;
+    RunSettings settings_;
+    Timeseries timeseries_;
+    std::vector<double> step_times_;
+    std::vector<ProbeHistory> histories_;
+    double initial_energy_ = 0.0;
+    double max_energy_error_ = 0.0;
+    long long samples_taken_ = 0;
+    long long last_sample_step_ = -1;
+    bool initial_state_checked_ = false;
+};
+
+} // namespace hmps

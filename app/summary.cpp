@@ -1,0 +1,84 @@
+#include "summary.hpp"
+
+#include "number_format.hpp"
+
+#include "engine/diagnostics.hpp"
+
+#include <algorithm>
+
+namespace hmps {
+
+RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& facts) {
+    const Model& model = run.model();
+    RunSummary summary;
+    summary.scene = scene.name;
+    summary.ok = facts.failure.empty();
+    summary.message = facts.failure;
+    summary.masters = model.masters;
+    summary.slaves = model.slaves;
+    summary.spacing = model.spacing;
+    summary.spacing_requested = scene.spacing;
+    summary.cells[0] = facts.lattice.cells_x;
+    summary.cells[1] = facts.lattice.cells_y;
+    summary.steps = run.state().step;
+    summary.dt = run.settings().dt;
+    summary.dt_stable = facts.dt_stable;
+    summary.safety = scene.safety;
+    summary.rotations = model.rotations == Rotations::small ? "small" : "finite";
+    summary.rotary_inertia_scaling = model.rotary_inertia_scaled;
+    summary.threads = facts.threads;
+    summary.duration = facts.end_time;
+    summary.time_reached = run.state().time;
+    summary.wall_s = facts.wall_s;
+    summary.master_steps_per_s =
+        facts.wall_s > 0.0
+            ? static_cast<double>(model.masters) * static_cast<double>(summary.steps) / facts.wall_s
+            : 0.0;
+    summary.energy_rel_error_max = run.max_energy_error();
+    summary.energy_initial = run.initial_energy();
+    for (std::size_t p = 0; p < run.probes().size(); ++p) {
+        const Probe& probe = run.probes()[p];
+        const ProbeHistory& history = run.probe_history(p);
+        ProbeSummary entry;
+        entry.name = probe.name;
+        entry.master = probe.master;
+        std::copy(probe.reference, probe.reference + 3, entry.reference);
+        displacement(model, run.state(), probe.master, entry.displacement);
+        entry.first_peak = first_peak(run.step_times(), history.displacement_z, history.velocity_z);
+        const ZeroCrossings crossings = zero_crossings(run.step_times(), history.displacement_z);
+        entry.half_period = crossings.half_period;
+        entry.zero_crossings = crossings.count;
+        summary.probes.push_back(entry);
+    }
+    return summary;
+}
+
+std::string summary_text(const RunSummary& s) {
+    std::string text = s.scene + ": " + (s.ok ? "ok" : "FAILED: " + s.message) + "\n";
+    text += "  masters " + std::to_string(s.masters) + ", slaves " + std::to_string(s.slaves) +
+            ", " + std::to_string(s.cells[0]) + " x " + std::to_string(s.cells[1]) +
+            " cells, spacing " + format_number(s.spacing) + " m (requested " +
+            format_number(s.spacing_requested) + "), " + s.rotations + " rotations" +
+            (s.rotary_inertia_scaling ? ", rotary inertia scaled" : "") + "\n";
+    text += "  steps " + std::to_string(s.steps) + ", dt " + format_number(s.dt) + " s (" +
+            format_number(s.safety) + " x stable " + format_number(s.dt_stable) + " s), t " +
+            format_number(s.time_reached) + " of " + format_number(s.duration) + " s\n";
+    text += "  wall " + format_number(s.wall_s, "%.3g") + " s, " +
+            format_number(s.master_steps_per_s, "%.3g") + " master-steps/s on " +
+            std::to_string(s.threads) + " thread(s)\n";
+    text += "  energy error max " + format_number(s.energy_rel_error_max, "%.3g") +
+            " of the initial " + format_number(s.energy_initial) + " J\n";
+    for (const ProbeSummary& p : s.probes) {
+        text += "  probe " + p.name + " (master " + std::to_string(p.master) + " at " +
+                format_number(p.reference[0]) + ", " + format_number(p.reference[1]) + " m): ";
+        text += p.first_peak ? "first peak " + format_number(p.first_peak->value, "%.4g") +
+                                   " m at " + format_number(p.first_peak->time, "%.4g") + " s"
+                             : std::string("no peak");
+        text += p.half_period ? ", half period " + format_number(*p.half_period, "%.5g") + " s"
+                              : std::string(", no half period");
+        text += " (" + std::to_string(p.zero_crossings) + " zero crossings)\n";
+    }
+    return text;
+}
+
+} // namespace hmps

@@ -1,0 +1,60 @@
+// What a run produced, as plain values: the content of summary.json and of the text the
+// command line prints at the end.
+#pragma once
+
+#include "probe_analysis.hpp"
+#include "run.hpp"
+#include "scene.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hmps {
+
+struct ProbeSummary {
+    std::string name;
+    int master = -1;
+    double reference[3] = {0, 0, 0};    // m
+    double displacement[3] = {0, 0, 0}; // final, m
+    std::optional<Peak> first_peak;
+    std::optional<double> half_period; // s
+    int zero_crossings = 0;
+};
+
+struct RunSummary {
+    std::string scene;
+    bool ok = true;
+    std::string message; // the failure, empty when ok
+    int masters = 0, slaves = 0;
+    double spacing = 0.0;           // actual: the smaller lattice step (m)
+    double spacing_requested = 0.0; // m
+    int cells[2] = {0, 0};          // lattice cells along x and y
+    long long steps = 0;
+    double dt = 0.0, dt_stable = 0.0, safety = 0.0;
+    std::string rotations;
+    bool rotary_inertia_scaling = false;
+    int threads = 1;
+    double duration = 0.0;     // requested end time (s)
+    double time_reached = 0.0; // s
+    double wall_s = 0.0;
+    double master_steps_per_s = 0.0;
+    double energy_rel_error_max = 0.0, energy_initial = 0.0;
+    std::vector<ProbeSummary> probes;
+};
+
+struct RunFacts {
+    RectangleLattice lattice;
+    double dt_stable = 0.0; // s
+    double end_time = 0.0;  // s
+    double wall_s = 0.0;    // s spent stepping
+    int threads = 1;
+    std::string failure; // empty when the run finished
+};
+
+RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& facts);
+
+// A few lines for people: size, cost, energy error, each probe's peak and half period.
+std::string summary_text(const RunSummary& summary);
+
+} // namespace hmps
