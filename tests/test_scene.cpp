@@ -1,0 +1,422 @@
+// The scene reader: the shipped scenes, defaults, every class of input error (each message is
+// one line naming the file, line:column, key and what is allowed) and --set overrides.
+#include "app_test_support.hpp"
+
+#include "app/errors.hpp"
+#include "app/parameters.hpp"
+#include "app/scene.hpp"
+#include "app/scene_setup.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace hmps;
+using namespace hmps::test;
+using Catch::Matchers::Contains;
+
+namespace {
+
+const std::string cantilever = source_file("scenes/cantilever.toml");
+
+struct Attempt {
+    std::string path;    // the scene file written
+    std::string message; // the InputError's message
+};
+
+// Writes the text as a scene file and returns the InputError load_scene (and, with set_up,
+// build_setup) throws for it.
+Attempt input_error(const std::string& text, const std::vector<std::string>& overrides = {},
+                    bool set_up = false) {
+    ScratchDirectory directory;
+    Attempt attempt{directory.file("scene.toml"), ""};
+    write_text(attempt.path, text);
+    try {
+        const Scene scene = load_scene(attempt.path, overrides);
+        if (set_up) build_setup(scene);
+        FAIL("no InputError for the scene");
+    } catch (const InputError& error) {
+        attempt.message = error.what();
+    }
+    INFO(attempt.message);
+    CHECK(attempt.message.find('\n') == std::string::npos);
+    return attempt;
+}
+
+Scene loaded(const std::string& text, const std::vector<std::string>& overrides = {},
+             const std::string& name = "scene.toml") {
+    ScratchDirectory directory;
+    write_text(directory.file(name), text);
+    return load_scene(directory.file(name), overrides);
+}
+
+// Checks file:line:col (of the first occurrence of `needle` in the text), the key and "allowed".
+void check_located(const Attempt& attempt, const std::string& text, const std::string& needle,
+                   const std::string& key) {
+    CHECK_THAT(attempt.message, Contains(attempt.path + ":" + position_of(text, needle) + ": "));
+    CHECK_THAT(attempt.message, Contains(key));
+    CHECK_THAT(attempt.message, Contains("allowed"));
+}
+
+} // namespace
+
+TEST_CASE("the cantilever scene reads as the seed's case", "[scene]") {
+    const Scene scene = load_scene(std::string(HMPS_SOURCE_DIR) + "/scenes/cantilever.toml");
+    CHECK(scene.name == "cantilever");
+    CHECK(scene.duration == 20.0);
+    CHECK(scene.size[0] == 10.0);
+    CHECK(scene.size[1] == 10.0);
+    CHECK(scene.spacing == 0.333);
+    CHECK(scene.thickness == 2.0);
+    CHECK(scene.material.young == 1.0e6);
+    CHECK(scene.material.poisson == 0.4);
+    CHECK(scene.material.density == 1000.0);
+    CHECK(scene.rotations == Rotations::small);
+    CHECK(scene.safety == 0.9);
+    REQUIRE(scene.constraints.size() == 1);
+    CHECK(scene.constraints[0].support == Support::clamp);
+    CHECK(scene.constraints[0].edge == Edge::x_min);
+    REQUIRE(std::holds_alternative<CantileverModeStart>(scene.initial));
+    CHECK(std::get<CantileverModeStart>(scene.initial).tip_velocity == 0.01);
+    REQUIRE(scene.probes.size() == 1);
+    CHECK(scene.probes[0].name == "tip");
+    CHECK(scene.probes[0].at[0] == 10.0);
+    CHECK(scene.probes[0].at[1] == 5.0);
+}
+
+TEST_CASE("absent keys take the registry's defaults", "[scene]") {
+    const std::string minimal = "[shell]\nsize = [2.0, 1.0]\nspacing = 0.5\nthickness = 0.1\n"
+                                "[material]\nyoung = 1e6\npoisson = 0.3\ndensity = 1000.0\n";
+    const Scene scene = loaded(minimal, {}, "my_plate.toml");
+    CHECK(scene.name == "my_plate"); // the file stem
+    CHECK(scene.duration == 10.0);
+    CHECK(scene.rotations == Rotations::small);
+    CHECK(scene.theta_max == 0.3);
+    CHECK_FALSE(scene.rotary_inertia_scaling);
+    CHECK(scene.safety == 0.9);
+    CHECK(scene.energy_growth == 0.05);
+    CHECK(scene.check_interval == 10);
+    CHECK(scene.output_interval == 0.0);
+    CHECK(std::holds_alternative<RestStart>(scene.initial));
+    CHECK(scene.constraints.empty());
+    CHECK(scene.probes.empty());
+}
+
+TEST_CASE("the free plate scene reads as a random start with finite rotations", "[scene]") {
+    const Scene scene = load_scene(std::string(HMPS_SOURCE_DIR) + "/scenes/free_plate.toml");
+    CHECK(scene.rotations == Rotations::finite);
+    CHECK(scene.constraints.empty());
+    REQUIRE(std::holds_alternative<RandomPerturbation>(scene.initial));
+    CHECK(std::get<RandomPerturbation>(scene.initial).seed == 7);
+}
+
+TEST_CASE("initial conditions read their own keys", "[scene]") {
+    SECTION("spin: the axis is normalised and the centre defaults to the plate centre") {
+        const Scene scene =
+            loaded(replaced(cantilever, "type = \"cantilever_mode\"\namplitude = 0.01",
+                            "type = \"spin\"\nrate = 2.0\naxis = [0, 3, 4]"));
+        const auto& spin = std::get<SpinStart>(scene.initial);
+        CHECK(spin.rate == 2.0);
+        CHECK(spin.axis[1] == Approx(0.6));
+        CHECK(spin.axis[2] == Approx(0.8));
+        CHECK(spin.center[0] == 5.0);
+        CHECK(spin.center[1] == 5.0);
+    }
+    SECTION("uniform") {
+        const Scene scene =
+            loaded(replaced(cantilever, "type = \"cantilever_mode\"\namplitude = 0.01",
+                            "type = \"uniform\"\nvelocity = [1, -2, 3.5]"));
+        const auto& uniform = std::get<UniformStart>(scene.initial);
+        CHECK(uniform.velocity[1] == -2.0);
+        CHECK(uniform.velocity[2] == 3.5);
+    }
+    SECTION("random: unset amplitudes are zero") {
+        const Scene scene =
+            loaded(replaced(cantilever, "type = \"cantilever_mode\"\namplitude = 0.01",
+                            "type = \"random\"\nseed = 42\nvelocity = 0.5"));
+        const auto& random = std::get<RandomPerturbation>(scene.initial);
+        CHECK(random.seed == 42);
+        CHECK(random.velocity == 0.5);
+        CHECK(random.displacement == 0.0);
+        CHECK(random.rotation == 0.0);
+    }
+}
+
+TEST_CASE("a TOML syntax error names the file, line and column", "[scene][errors]") {
+    const std::string text = replaced(cantilever, "spacing = 0.333", "spacing = = 0.333");
+    const Attempt attempt = input_error(text);
+    CHECK_THAT(attempt.message,
+               Contains(attempt.path + ":" + position_of(text, "= 0.333", "spacing = =") + ": "));
+    CHECK_THAT(attempt.message, Contains("syntax error"));
+}
+
+TEST_CASE("an unknown key is rejected with the closest known key", "[scene][errors]") {
+    SECTION("a typo in a table") {
+        const std::string text = replaced(cantilever, "spacing = 0.333", "spacng = 0.333");
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "spacng", "shell.spacng");
+        CHECK_THAT(attempt.message, Contains("did you mean shell.spacing"));
+    }
+    SECTION("an unknown section") {
+        const std::string text = replaced(cantilever, "[material]", "[materail]");
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "materail", "materail");
+        CHECK_THAT(attempt.message, Contains("did you mean material"));
+    }
+    SECTION("inside a [[constraint]]") {
+        const std::string text = replaced(cantilever, "edge = \"x-\"", "egde = \"x-\"");
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "egde", "constraint[0].egde");
+        CHECK_THAT(attempt.message, Contains("did you mean constraint[0].edge"));
+    }
+    SECTION("inside a [[probe]]") {
+        const std::string text =
+            replaced(cantilever, "name = \"tip\"", "name = \"tip\"\nplace = 1");
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "place", "probe[0].place");
+    }
+    SECTION("inside a constraint's box") {
+        const std::string text = cantilever + "\n[[constraint]]\ntype = \"free\"\n"
+                                              "box = { min = [0, 0], mxa = [1, 1] }\n";
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "mxa", "constraint[1].box.mxa");
+        CHECK_THAT(attempt.message, Contains("did you mean constraint[1].box.max"));
+    }
+}
+
+TEST_CASE("a value of the wrong type is rejected", "[scene][errors]") {
+    SECTION("a string where a number is expected") {
+        const std::string text = replaced(cantilever, "thickness = 2.0", "thickness = \"2.0\"");
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "\"2.0\"", "shell.thickness");
+        CHECK_THAT(attempt.message, Contains("expected a number"));
+    }
+    SECTION("a number where an integer is expected") {
+        const std::string text = cantilever + "[checks]\ninterval = 2.5\n";
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "2.5", "checks.interval");
+        CHECK_THAT(attempt.message, Contains("expected an integer"));
+    }
+    SECTION("a vector of the wrong length") {
+        const std::string text = replaced(cantilever, "size = [10.0, 10.0]", "size = [10.0]");
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "[10.0]", "shell.size");
+    }
+}
+
+TEST_CASE("an integer is accepted where a number is expected", "[scene]") {
+    const Scene scene = loaded(replaced(cantilever, "thickness = 2.0", "thickness = 2"));
+    CHECK(scene.thickness == 2.0);
+}
+
+TEST_CASE("a value out of range is rejected with the allowed range", "[scene][errors]") {
+    struct Case {
+        std::string from, to, needle, key, allowed;
+    };
+    const Case cases[] = {
+        {"poisson = 0.4", "poisson = 0.5", "0.5", "material.poisson", "-1 < x < 0.5"},
+        {"thickness = 2.0", "thickness = -2.0", "-2.0", "shell.thickness", "> 0"},
+        {"safety = 0.9", "safety = 1.5", "1.5", "time.safety", "0 < x <= 1"},
+        {"duration = 20.0", "duration = 0", "0", "scene.duration", "> 0"},
+        {"size = [10.0, 10.0]", "size = [10.0, -1.0]", "-1.0", "shell.size", "each > 0"},
+    };
+    for (const Case& c : cases) {
+        INFO(c.key);
+        const std::string text = replaced(cantilever, c.from, c.to);
+        const Attempt attempt = input_error(text);
+        CHECK_THAT(attempt.message,
+                   Contains(attempt.path + ":" + position_of(text, c.needle, c.to) + ": "));
+        CHECK_THAT(attempt.message, Contains(c.key));
+        CHECK_THAT(attempt.message, Contains("allowed"));
+        CHECK_THAT(attempt.message, Contains(c.allowed));
+    }
+}
+
+TEST_CASE("inconsistent values are rejected", "[scene][errors]") {
+    SECTION("a spacing larger than the plate") {
+        const std::string text = replaced(cantilever, "spacing = 0.333", "spacing = 12.0");
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "12.0", "shell.spacing");
+        CHECK_THAT(attempt.message, Contains("min(shell.size) = 10"));
+    }
+    SECTION("a probe outside the plate") {
+        const std::string text = replaced(cantilever, "at = [10.0, 5.0]", "at = [10.5, 5.0]");
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "[10.5", "probe[0].at");
+        CHECK_THAT(attempt.message, Contains("outside the plate"));
+    }
+    SECTION("a duplicate probe name") {
+        const std::string text = cantilever + "\n[[probe]]\nname = \"tip\"\nat = [1.0, 1.0]\n";
+        const Attempt attempt = input_error(text);
+        CHECK_THAT(attempt.message,
+                   Contains(attempt.path + ":" + position_at(text, text.rfind("\"tip\"")) + ": "));
+        CHECK_THAT(attempt.message, Contains("probe[1].name"));
+        CHECK_THAT(attempt.message, Contains("duplicate"));
+        CHECK_THAT(attempt.message, Contains("allowed"));
+    }
+    SECTION("a constraint with both edge and box") {
+        const std::string text = replaced(cantilever, "edge = \"x-\"",
+                                          "edge = \"x-\"\nbox = { min = [0, 0], max = [1, 1] }");
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "[[constraint]]", "constraint[0]");
+        CHECK_THAT(attempt.message, Contains("both edge and box"));
+    }
+    SECTION("a constraint with neither edge nor box") {
+        const std::string text = replaced(cantilever, "edge = \"x-\"", "");
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "[[constraint]]", "constraint[0]");
+        CHECK_THAT(attempt.message, Contains("neither"));
+    }
+    SECTION("a constraint that selects no master") {
+        const std::string text = cantilever + "\n[[constraint]]\ntype = \"free\"\n"
+                                              "box = { min = [0.1, 0.1], max = [0.2, 0.2] }\n";
+        const Attempt attempt = input_error(text, {}, true);
+        CHECK_THAT(
+            attempt.message,
+            Contains(attempt.path + ":" + position_at(text, text.rfind("[[constraint]]")) + ": "));
+        CHECK_THAT(attempt.message, Contains("constraint[1]"));
+        CHECK_THAT(attempt.message, Contains("selects no master"));
+        CHECK_THAT(attempt.message, Contains("allowed"));
+    }
+    SECTION("a key the initial type does not use") {
+        const std::string text =
+            replaced(cantilever, "type = \"cantilever_mode\"", "type = \"rest\"");
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "amplitude", "initial.amplitude");
+        CHECK_THAT(attempt.message, Contains("not used by initial type \"rest\""));
+    }
+    SECTION("a box whose min exceeds its max") {
+        const std::string text = cantilever + "\n[[constraint]]\ntype = \"free\"\n"
+                                              "box = { min = [2, 0], max = [1, 1] }\n";
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "[2, 0]", "constraint[1].box.min");
+    }
+    SECTION("an unknown choice") {
+        const std::string text =
+            replaced(cantilever, "rotations = \"small\"", "rotations = \"tiny\"");
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "\"tiny\"", "model.rotations");
+        CHECK_THAT(attempt.message, Contains("\"small\", \"finite\""));
+    }
+}
+
+TEST_CASE("a missing required key names its table and the key", "[scene][errors]") {
+    SECTION("in a table that is present") {
+        const std::string text = replaced(cantilever, "thickness = 2.0", "");
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "[shell]", "shell.thickness");
+        CHECK_THAT(attempt.message, Contains("missing required key"));
+    }
+    SECTION("in a table that is absent") {
+        std::string text = cantilever;
+        for (const char* line :
+             {"[material]", "young = 1.0e6", "poisson = 0.4", "density = 1000.0"})
+            text = replaced(text, line, "");
+        const Attempt attempt = input_error(text);
+        // No [material] line to point at: the location is the file's start.
+        CHECK_THAT(attempt.message,
+                   Contains(attempt.path + ":1:1: material.young: missing required key"));
+        CHECK_THAT(attempt.message, Contains("allowed"));
+    }
+    SECTION("required by the initial type") {
+        const std::string text = replaced(cantilever, "amplitude = 0.01", "");
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "[initial]", "initial.amplitude");
+        CHECK_THAT(attempt.message, Contains("cantilever_mode"));
+    }
+}
+
+TEST_CASE("a missing scene file is a clear input error", "[scene][errors]") {
+    ScratchDirectory directory;
+    const std::string path = directory.file("absent.toml");
+    CHECK_THROWS_WITH(load_scene(path), Contains(path) && Contains("no such file"));
+    CHECK_THROWS_WITH(load_scene(directory.path().string()), Contains("directory"));
+}
+
+TEST_CASE("overrides from --set change values before validation", "[scene][overrides]") {
+    SECTION("a number, a bare word as a string, and an array index") {
+        const Scene scene = loaded(cantilever, {"shell.spacing=2", "model.rotations=finite",
+                                                "constraint[0].type=pin", "probe[0].at=[5, 2.5]"});
+        CHECK(scene.spacing == 2.0);
+        CHECK(scene.rotations == Rotations::finite);
+        CHECK(scene.constraints[0].support == Support::pin);
+        CHECK(scene.probes[0].at[0] == 5.0);
+        CHECK(scene.probes[0].at[1] == 2.5);
+    }
+    SECTION("a key absent from the file, in a table absent from the file") {
+        const Scene scene = loaded(cantilever, {"checks.interval=3", "output.interval=0.5"});
+        CHECK(scene.check_interval == 3);
+        CHECK(scene.output_interval == 0.5);
+    }
+    SECTION("index == length appends an entry") {
+        const Scene scene = loaded(cantilever, {"probe[1].name=centre", "probe[1].at=[5,5]"});
+        REQUIRE(scene.probes.size() == 2);
+        CHECK(scene.probes[1].name == "centre");
+        CHECK(scene.probes[1].at[1] == 5.0);
+    }
+    SECTION("the last override of a key wins") {
+        const Scene scene = loaded(cantilever, {"shell.spacing=2", "shell.spacing=1"});
+        CHECK(scene.spacing == 1.0);
+    }
+}
+
+TEST_CASE("errors in overrides name --set and the key", "[scene][overrides][errors]") {
+    SECTION("an unknown key") {
+        const Attempt attempt = input_error(cantilever, {"shell.spacng=1"});
+        CHECK_THAT(attempt.message, Contains("--set shell.spacng"));
+        CHECK_THAT(attempt.message, Contains("unknown key"));
+        CHECK_THAT(attempt.message, Contains("did you mean shell.spacing"));
+    }
+    SECTION("an unknown key inside an array entry") {
+        const Attempt attempt = input_error(cantilever, {"constraint[0].tpye=pin"});
+        CHECK_THAT(attempt.message, Contains("--set constraint[0].tpye"));
+        CHECK_THAT(attempt.message, Contains("did you mean constraint[0].type"));
+    }
+    SECTION("a bad value") {
+        const Attempt attempt = input_error(cantilever, {"material.poisson=0.5"});
+        CHECK_THAT(attempt.message, Contains(attempt.path + ": --set material.poisson: "));
+        CHECK_THAT(attempt.message, Contains("allowed: -1 < x < 0.5"));
+    }
+    SECTION("a bad choice given as a bare word") {
+        const Attempt attempt = input_error(cantilever, {"model.rotations=finit"});
+        CHECK_THAT(attempt.message, Contains("--set model.rotations"));
+        CHECK_THAT(attempt.message, Contains("\"finit\""));
+    }
+    SECTION("an index past the end") {
+        const Attempt attempt = input_error(cantilever, {"constraint[2].type=pin"});
+        CHECK_THAT(attempt.message, Contains("--set constraint[2].type"));
+        CHECK_THAT(attempt.message, Contains("allowed: 0 to 1"));
+    }
+    SECTION("an array of tables without an index") {
+        const Attempt attempt = input_error(cantilever, {"probe.at=[1,1]"});
+        CHECK_THAT(attempt.message, Contains("--set probe.at"));
+        CHECK_THAT(attempt.message, Contains("probe[0]"));
+    }
+    SECTION("no value") {
+        const Attempt attempt = input_error(cantilever, {"shell.spacing"});
+        CHECK_THAT(attempt.message, Contains("KEY=VALUE"));
+    }
+}
+
+TEST_CASE("scenes/README.md embeds the generated key table", "[scene][docs]") {
+    const std::string readme = source_file("scenes/README.md");
+    const std::string begin = "<!-- keys:begin -->\n", end = "<!-- keys:end -->";
+    const std::size_t from = readme.find(begin), to = readme.find(end);
+    REQUIRE(from != std::string::npos);
+    REQUIRE(to != std::string::npos);
+    const std::string block = readme.substr(from + begin.size(), to - from - begin.size());
+    CHECK(block == keys_markdown());
+}
+
+TEST_CASE("every registry default is a valid value of its key", "[scene][docs]") {
+    // Defaults are parsed as TOML when a key is absent; a scene that omits every defaulted key
+    // exercises each of them through the same checks as a written value.
+    const std::string minimal = "[shell]\nsize = [2.0, 1.0]\nspacing = 0.5\nthickness = 0.1\n"
+                                "[material]\nyoung = 1e6\npoisson = 0.3\ndensity = 1000.0\n";
+    for (const char* type : {"rest", "random"})
+        CHECK_NOTHROW(loaded(minimal + "[initial]\ntype = \"" + type + "\"\n"));
+    CHECK_NOTHROW(loaded(minimal + "[initial]\ntype = \"spin\"\nrate = 1.0\n"));
+    for (const KeySpec& spec : scene_key_table().keys) {
+        INFO(spec.path);
+        CHECK_FALSE(spec.description.empty());
+        if (spec.presence == Presence::defaulted) CHECK_FALSE(spec.default_value.empty());
+    }
+}
