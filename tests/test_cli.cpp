@@ -1,0 +1,256 @@
+// The command line: flag parsing in-process, then the hmps executable end to end (exit codes,
+// one-line errors, outputs, all-or-nothing writes). Runs use a coarse cantilever to stay fast.
+#include "app_test_support.hpp"
+
+#include "app/cli.hpp"
+#include "app/errors.hpp"
+#include "app/parameters.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace hmps;
+using namespace hmps::test;
+using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
+
+namespace {
+
+const std::string cantilever_path = std::string(HMPS_SOURCE_DIR) + "/scenes/cantilever.toml";
+
+std::string parse_error(const std::vector<std::string>& arguments) {
+    try {
+        parse_command_line(arguments);
+    } catch (const InputError& error) {
+        return error.what();
+    }
+    FAIL("no InputError");
+    return "";
+}
+
+// One line on stderr, starting "hmps: error: ".
+void check_one_line_error(const CommandResult& result) {
+    INFO(result.err);
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.err, StartsWith("hmps: error: "));
+    CHECK(std::count(result.err.begin(), result.err.end(), '\n') == 1);
+}
+
+std::vector<std::string> csv_header(const std::string& csv) {
+    std::vector<std::string> columns;
+    std::string column;
+    for (char c : csv.substr(0, csv.find('\n'))) {
+        if (c == ',')
+            columns.push_back(column), column.clear();
+        else
+            column += c;
+    }
+    columns.push_back(column);
+    return columns;
+}
+
+} // namespace
+
+TEST_CASE("run options are parsed in any order, in both --flag VALUE and --flag=VALUE form",
+          "[cli]") {
+    const Command command =
+        parse_command_line({"run", "--until=2.5", "scene.toml", "--set", "shell.spacing=1", "--out",
+                            "results", "--set=a.b=c", "--threads", "3", "--quiet"});
+    REQUIRE(command.kind == CommandKind::run);
+    CHECK(command.run.scene == "scene.toml");
+    CHECK(command.run.overrides == std::vector<std::string>{"shell.spacing=1", "a.b=c"});
+    CHECK(command.run.until == 2.5);
+    CHECK(command.run.out == "results");
+    CHECK(command.run.threads == 3);
+    CHECK(command.run.quiet);
+    CHECK(parse_command_line({"run", "x.toml", "--help"}).kind == CommandKind::run_help);
+    CHECK(parse_command_line({"--help"}).kind == CommandKind::help);
+    CHECK(parse_command_line({"keys"}).kind == CommandKind::keys);
+}
+
+TEST_CASE("bad flags name the flag and what it allows", "[cli][errors]") {
+    CHECK_THAT(parse_error({"run", "s.toml", "--speed", "2"}),
+               Contains("--speed") && Contains("allowed"));
+    CHECK_THAT(parse_error({"run", "s.toml", "--until"}), Contains("--until: missing value"));
+    CHECK_THAT(parse_error({"run", "s.toml", "--until", "soon"}),
+               Contains("--until") && Contains("not a number"));
+    CHECK_THAT(parse_error({"run", "s.toml", "--until", "0"}),
+               Contains("--until") && Contains("> 0"));
+    CHECK_THAT(parse_error({"run", "s.toml", "--until", "-1"}),
+               Contains("--until") && Contains("> 0"));
+    CHECK_THAT(parse_error({"run", "s.toml", "--threads", "0"}),
+               Contains("--threads") && Contains(">= 1"));
+    CHECK_THAT(parse_error({"run", "s.toml", "--threads", "two"}),
+               Contains("--threads") && Contains("integer"));
+    CHECK_THAT(parse_error({"run", "s.toml", "--set"}), Contains("--set: missing value"));
+    CHECK_THAT(parse_error({"run"}), Contains("missing SCENE"));
+    CHECK_THAT(parse_error({"run", "a.toml", "b.toml"}), Contains("b.toml"));
+    CHECK_THAT(parse_error({"fly"}), Contains("fly") && Contains("allowed: run, keys"));
+    CHECK_THAT(parse_error({}), Contains("missing command"));
+}
+
+TEST_CASE("help explains commands, options, exit codes and outputs", "[cli]") {
+    const CommandResult help = run_hmps({"--help"});
+    CHECK(help.exit_code == 0);
+    CHECK_THAT(help.out,
+               Contains("hmps run SCENE") && Contains("hmps keys") && Contains("Exit codes"));
+    const CommandResult run_help = run_hmps({"run", "--help"});
+    CHECK(run_help.exit_code == 0);
+    for (const char* text : {"--set", "--until", "--out", "--threads", "--quiet", "timeseries.csv",
+                             "summary.json", "3 numerical failure"})
+        CHECK_THAT(run_help.out, Contains(text));
+}
+
+TEST_CASE("`hmps keys` prints the registry, as embedded in scenes/README.md", "[cli][docs]") {
+    const CommandResult keys = run_hmps({"keys"});
+    CHECK(keys.exit_code == 0);
+    CHECK(keys.out == keys_markdown());
+    CHECK_THAT(source_file("scenes/README.md"),
+               Contains("<!-- keys:begin -->\n" + keys.out + "<!-- keys:end -->"));
+}
+
+TEST_CASE("usage errors exit 2 with one line on stderr", "[cli][errors]") {
+    check_one_line_error(run_hmps({}));
+    const CommandResult unknown = run_hmps({"run", cantilever_path, "--frobnicate"});
+    check_one_line_error(unknown);
+    CHECK_THAT(unknown.err, Contains("--frobnicate"));
+    check_one_line_error(run_hmps({"run", cantilever_path, "--threads", "0"}));
+}
+
+TEST_CASE("a missing or bad scene exits 2 with one located line", "[cli][errors]") {
+    ScratchDirectory directory;
+    const CommandResult missing = run_hmps({"run", directory.file("nowhere.toml")});
+    check_one_line_error(missing);
+    CHECK_THAT(missing.err, Contains("nowhere.toml") && Contains("no such file"));
+
+    const std::string text =
+        replaced(source_file("scenes/cantilever.toml"), "poisson = 0.4", "poisson = 0.7");
+    write_text(directory.file("bad.toml"), text);
+    const CommandResult bad =
+        run_hmps({"run", directory.file("bad.toml"), "--out", directory.file("out")});
+    check_one_line_error(bad);
+    CHECK_THAT(bad.err, Contains(directory.file("bad.toml") + ":" + position_of(text, "0.7") +
+                                 ": material.poisson"));
+    CHECK_FALSE(std::filesystem::exists(directory.file("out") + "/summary.json"));
+
+    const CommandResult bad_override = run_hmps(
+        {"run", cantilever_path, "--set", "shell.spacng=1", "--out", directory.file("out")});
+    check_one_line_error(bad_override);
+    CHECK_THAT(bad_override.err, Contains("--set shell.spacng"));
+}
+
+TEST_CASE("a short run exits 0 and writes a complete summary and timeseries", "[cli][run]") {
+    ScratchDirectory directory;
+    const std::string out = directory.file("result");
+    const CommandResult result = run_hmps({"run", cantilever_path, "--set", "shell.spacing=1",
+                                           "--until", "1", "--out", out, "--threads", "1"});
+    INFO(result.err);
+    REQUIRE(result.exit_code == 0);
+    CHECK(result.err.empty()); // no progress bar when stderr is not a terminal
+    CHECK_THAT(result.out, Contains("masters 121") && Contains("probe tip"));
+
+    const Json summary = parse_json(read_text(out + "/summary.json"));
+    CHECK(summary["scene"].string == "cantilever");
+    CHECK(summary["status"].string == "ok");
+    CHECK(summary["message"].string.empty());
+    CHECK(summary["masters"].number == 121); // 11 x 11 at spacing 1
+    CHECK(summary["slaves"].number > 0);
+    CHECK(summary["spacing"].number == Approx(1.0));
+    CHECK(summary["spacing_requested"].number == 1.0);
+    REQUIRE(summary["cells"].array.size() == 2);
+    CHECK(summary["cells"].array[0].number == 10);
+    CHECK(summary["threads"].number == 1);
+    CHECK(summary["duration"].number == 1.0);
+    CHECK(summary["rotations"].string == "small");
+    CHECK(summary["rotary_inertia_scaling"].kind == Json::Kind::boolean);
+    const double dt = summary["dt"].number;
+    CHECK(dt == Approx(0.9 * summary["dt_stable"].number));
+    CHECK(summary["safety"].number == 0.9);
+    // Fixed dt, first step count reaching t = 1: never short of it, never a whole step over.
+    CHECK(summary["steps"].number == std::ceil(1.0 / dt - 1e-9));
+    CHECK(summary["time_reached"].number >= 1.0 - 1e-12);
+    CHECK(summary["time_reached"].number < 1.0 + dt);
+    CHECK(summary["wall_s"].number >= 0.0);
+    CHECK(summary["master_steps_per_s"].number > 0.0);
+    CHECK(summary["energy_initial"].number > 0.0);
+    CHECK(summary["energy_rel_error_max"].number < 0.05);
+    const Json& tip = summary["probes"]["tip"];
+    CHECK(tip["reference"].array[0].number == 10.0);
+    CHECK(tip["reference"].array[1].number == 5.0);
+    CHECK(tip["displacement"].array[2].number > 0.0);  // rising during the first quarter period
+    CHECK(tip["first_peak"].kind == Json::Kind::null); // the first peak comes at ~2.4 s
+    CHECK(tip["half_period_s"].kind == Json::Kind::null);
+    CHECK(tip["zero_crossings"].number == 0);
+
+    const std::string csv = read_text(out + "/timeseries.csv");
+    const std::vector<std::string> header = csv_header(csv);
+    for (const char* column :
+         {"time", "kinetic_translational", "kinetic_rotational", "membrane", "shear", "bending",
+          "total", "energy_rel_error", "linear_x", "linear_y", "linear_z", "angular_x", "angular_y",
+          "angular_z", "max_rotation", "tip_ux", "tip_uy", "tip_uz"})
+        CHECK(std::find(header.begin(), header.end(), column) != header.end());
+    // t = 0 plus one row per output interval (1 s / 500, coarser than dt: one row per step).
+    const long rows = std::count(csv.begin(), csv.end(), '\n') - 1;
+    CHECK(rows == static_cast<long>(summary["steps"].number) + 1);
+    CHECK_FALSE(std::filesystem::exists(out + "/summary.json.tmp"));
+}
+
+TEST_CASE("a quiet run prints nothing and the default output directory is out/<name>",
+          "[cli][run]") {
+    ScratchDirectory directory;
+    const std::string scene = replaced(source_file("scenes/cantilever.toml"),
+                                       "name = \"cantilever\"", "name = \"quiet_case\"");
+    write_text(directory.file("scene.toml"), scene);
+    const std::string command =
+        "cd " + shell_quoted(directory.path().string()) + " && " + shell_quoted(HMPS_EXECUTABLE) +
+        " run scene.toml --set shell.spacing=1 --until 0.2 --quiet >stdout.txt 2>&1";
+    CHECK(std::system(command.c_str()) == 0);
+    CHECK(read_text(directory.file("stdout.txt")).empty());
+    CHECK(std::filesystem::exists(directory.file("out/quiet_case/summary.json")));
+}
+
+TEST_CASE("a numerical failure exits 3 and still writes the outputs up to it", "[cli][run]") {
+    ScratchDirectory directory;
+    const std::string out = directory.file("failed");
+    const CommandResult result =
+        run_hmps({"run", cantilever_path, "--set", "shell.spacing=1", "--set",
+                  "model.theta_max=0.01", "--set", "initial.amplitude=1", "--out", out, "--quiet"});
+    CHECK(result.exit_code == 3);
+    CHECK_THAT(result.err, StartsWith("hmps: numerical failure: step "));
+    CHECK_THAT(result.err, Contains("model.theta_max") && Contains("model.rotations = \"finite\""));
+    CHECK(std::count(result.err.begin(), result.err.end(), '\n') == 1);
+    const Json summary = parse_json(read_text(out + "/summary.json"));
+    CHECK(summary["status"].string == "failed");
+    CHECK_THAT(summary["message"].string, Contains("master"));
+    const std::string csv = read_text(out + "/timeseries.csv");
+    CHECK(std::count(csv.begin(), csv.end(), '\n') >= 3); // header, t = 0, the failing state
+}
+
+TEST_CASE("an output directory that cannot be created exits 2 before running", "[cli][errors]") {
+    ScratchDirectory directory;
+    write_text(directory.file("file"), "not a directory");
+    const CommandResult result = run_hmps(
+        {"run", cantilever_path, "--set", "shell.spacing=1", "--out", directory.file("file")});
+    check_one_line_error(result);
+    CHECK_THAT(result.err, Contains("--out"));
+}
+
+TEST_CASE("a failed write leaves the earlier summary.json intact", "[cli][run]") {
+    ScratchDirectory directory;
+    const std::string out = directory.file("result");
+    const std::vector<std::string> first = {"run",     cantilever_path, "--set", "shell.spacing=1",
+                                            "--until", "0.5",           "--out", out,
+                                            "--quiet"};
+    REQUIRE(run_hmps(first).exit_code == 0);
+    const std::string earlier_summary = read_text(out + "/summary.json");
+    const std::string earlier_csv = read_text(out + "/timeseries.csv");
+    // The temporary name is taken by a directory, so writing the new summary must fail.
+    std::filesystem::create_directory(out + "/summary.json.tmp");
+    const CommandResult second = run_hmps({"run", cantilever_path, "--set", "shell.spacing=1",
+                                           "--until", "1", "--out", out, "--quiet"});
+    check_one_line_error(second);
+    CHECK_THAT(second.err, Contains("summary.json"));
+    CHECK(read_text(out + "/summary.json") == earlier_summary);
+    CHECK(read_text(out + "/timeseries.csv") == earlier_csv);
+}
