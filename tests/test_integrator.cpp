@@ -147,6 +147,19 @@ TEST_CASE("the rotation limit governs thin plates and matches 2/omega_max", "[in
     CHECK(stable_time_step(model) == Approx(2.0 / omega_max).epsilon(0.05));
 }
 
+TEST_CASE("Lanczos finds omega_max where the formula of §6 is too optimistic", "[integrator][time-step]") {
+    // h = dx: the membrane and director-rotation limits meet and couple, and
+    // min(1.17 dx/c, 2/omega_rot) overestimates the stable step by about 12 %.
+    PlateSpec spec;
+    spec.size_x = spec.size_y = 9 * 0.125, spec.thickness = 0.125;
+    spec.material = {1.0e6, 0.4, 1000.0};
+    const Model model = plate_model(spec);
+    const double omega_max = std::sqrt(squared_frequencies(model).maxCoeff());
+    CHECK(highest_frequency(model) == Approx(omega_max).epsilon(1e-4));
+    CHECK(formula_time_step(model) * omega_max / 2 > 1.08);
+    CHECK(stable_time_step(model) == Approx(2.0 / omega_max).epsilon(1e-4));
+}
+
 TEST_CASE("a step above the stable limit grows, one below it does not", "[integrator][time-step]") {
     const Model model = free_plate(Rotations::small);
     const Eigen::VectorXd w2 = squared_frequencies(model);
