@@ -40,5 +40,7 @@ if(BUILD_TESTING)
     HMPS_EXECUTABLE="$<TARGET_FILE:hmps>"
     HMPS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(hmps_tests hmps)
-  catch_discover_tests(hmps_tests)
+  # ctest runs tests side by side; spinning OpenMP workers of one test would starve the
+  # others on a 2-core machine (a 0.1 s test took 10 s), so idle workers sleep instead.
+  catch_discover_tests(hmps_tests PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endif()

@@ -12,7 +12,8 @@ namespace hmps {
 Energies energies(const Model& model, const State& state) {
     Energies e;
     for (int i = 0; i < model.masters; ++i) {
-        e.kinetic_translational += 0.5 * model.mass[i] * vec3::dot(&state.velocity[3 * i], &state.velocity[3 * i]);
+        e.kinetic_translational +=
+            0.5 * model.mass[i] * vec3::dot(&state.velocity[3 * i], &state.velocity[3 * i]);
         if (model.rotations == Rotations::small) {
             const double* r = &state.theta_rate[2 * i];
             e.kinetic_rotational += 0.5 * model.rotary_inertia[i] * (r[0] * r[0] + r[1] * r[1]);

@@ -24,7 +24,8 @@ void director_from_theta(const Model& model, State& state, int i) {
     const double* t1 = &model.tangent1[3 * i];
     const double* t2 = &model.tangent2[3 * i];
     const double* D = &model.reference_director[3 * i];
-    for (int k = 0; k < 3; ++k) state.director[3 * i + k] = tx * t1[k] + ty * t2[k] + c * D[k];
+    for (int k = 0; k < 3; ++k)
+        state.director[3 * i + k] = tx * t1[k] + ty * t2[k] + c * D[k];
 }
 
 void theta_jacobian(const Model& model, const State& state, int i, double column1[3],
@@ -62,7 +63,8 @@ void kick_finite(const Model& model, State& state, int i, double dt) {
     if (a == 0.0) return;
     double torque[3];
     vec3::cross(&state.director[3 * i], &state.director_force[3 * i], torque);
-    for (int k = 0; k < 3; ++k) state.angular_velocity[3 * i + k] += a * torque[k];
+    for (int k = 0; k < 3; ++k)
+        state.angular_velocity[3 * i + k] += a * torque[k];
 }
 
 void drift_finite(const Model& model, State& state, int i, double dt) {
@@ -79,7 +81,8 @@ void director_rate(const Model& model, const State& state, int i, double out[3])
         double j1[3], j2[3];
         theta_jacobian(model, state, i, j1, j2);
         const double r1 = state.theta_rate[2 * i], r2 = state.theta_rate[2 * i + 1];
-        for (int k = 0; k < 3; ++k) out[k] = j1[k] * r1 + j2[k] * r2;
+        for (int k = 0; k < 3; ++k)
+            out[k] = j1[k] * r1 + j2[k] * r2;
     } else {
         vec3::cross(&state.angular_velocity[3 * i], &state.director[3 * i], out);
     }

@@ -18,7 +18,8 @@ void slave_membrane_strain(const Model& model, const State& state, int slave, do
         for (int c = 0; c < 3; ++c) {
             double value = 0.0;
             for (int a = 0; a < 2; ++a)
-                for (int b = 0; b < 2; ++b) value += t[3 * a + r] * eps[a][b] * t[3 * b + c];
+                for (int b = 0; b < 2; ++b)
+                    value += t[3 * a + r] * eps[a][b] * t[3 * b + c];
             out[3 * r + c] = value;
         }
 }

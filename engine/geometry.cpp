@@ -49,9 +49,9 @@ ShellGeometry make_rectangle(const RectangleSpec& spec) {
             const int corner_j[4] = {j, j, j + 1, j + 1};
             for (int c = 0; c < 4; ++c) {
                 g.face_vertex.push_back((corner_j[c] % ny) * nx + corner_i[c] % nx);
-                g.face_corner_position.insert(g.face_corner_position.end(),
-                                              {corner_i[c] * lattice.step_x,
-                                               corner_j[c] * lattice.step_y, 0.0});
+                g.face_corner_position.insert(
+                    g.face_corner_position.end(),
+                    {corner_i[c] * lattice.step_x, corner_j[c] * lattice.step_y, 0.0});
             }
             g.face_offset.push_back(static_cast<int>(g.face_vertex.size()));
         }
@@ -83,10 +83,18 @@ std::vector<int> select_edge(const ShellGeometry& geometry, Edge edge) {
         }
     Box box{{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
     switch (edge) {
-    case Edge::x_min: box.hi[0] = lo[0]; break;
-    case Edge::x_max: box.lo[0] = hi[0]; break;
-    case Edge::y_min: box.hi[1] = lo[1]; break;
-    case Edge::y_max: box.lo[1] = hi[1]; break;
+    case Edge::x_min:
+        box.hi[0] = lo[0];
+        break;
+    case Edge::x_max:
+        box.lo[0] = hi[0];
+        break;
+    case Edge::y_min:
+        box.hi[1] = lo[1];
+        break;
+    case Edge::y_max:
+        box.lo[1] = hi[1];
+        break;
     }
     return select_box(geometry, box);
 }

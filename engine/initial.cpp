@@ -14,7 +14,8 @@ void set_director_rate(const Model& model, State& state, int i, const double ome
     double rate[3];
     vec3::cross(omega, &state.director[3 * i], rate);
     if (model.rotations == Rotations::finite) {
-        for (int k = 0; k < 3; ++k) state.angular_velocity[3 * i + k] = omega[k];
+        for (int k = 0; k < 3; ++k)
+            state.angular_velocity[3 * i + k] = omega[k];
         return;
     }
     // Least squares J theta_rate = omega x d with J = dd/dtheta (exact for theta = 0).
@@ -44,9 +45,11 @@ void director_tangents(const Model& model, const State& state, int i, double e1[
     const double* d = &state.director[3 * i];
     const double* t1 = &model.tangent1[3 * i];
     const double along = vec3::dot(t1, d);
-    for (int k = 0; k < 3; ++k) e1[k] = t1[k] - along * d[k];
+    for (int k = 0; k < 3; ++k)
+        e1[k] = t1[k] - along * d[k];
     const double length = vec3::norm(e1);
-    for (int k = 0; k < 3; ++k) e1[k] /= length;
+    for (int k = 0; k < 3; ++k)
+        e1[k] /= length;
     vec3::cross(d, e1, e2);
 }
 
@@ -54,11 +57,13 @@ void director_tangents(const Model& model, const State& state, int i, double e1[
 
 void set_uniform_velocity(const Model& model, State& state, const double velocity[3]) {
     for (int i = 0; i < model.masters; ++i)
-        for (int k = 0; k < 3; ++k) state.velocity[3 * i + k] = velocity[k];
+        for (int k = 0; k < 3; ++k)
+            state.velocity[3 * i + k] = velocity[k];
     finish_state_edit(model, state);
 }
 
-void set_rigid_spin(const Model& model, State& state, const double omega[3], const double center[3]) {
+void set_rigid_spin(const Model& model, State& state, const double omega[3],
+                    const double center[3]) {
     for (int i = 0; i < model.masters; ++i) {
         const double* r = &state.position[3 * i];
         const double arm[3] = {r[0] - center[0], r[1] - center[1], r[2] - center[2]};
@@ -92,7 +97,8 @@ void set_rigid_rotation(const Model& model, State& state, const double axis[3], 
         double* r = &state.position[3 * i];
         double arm[3] = {r[0] - center[0], r[1] - center[1], r[2] - center[2]};
         vec3::rotate(arm, unit, angle);
-        for (int k = 0; k < 3; ++k) r[k] = center[k] + arm[k];
+        for (int k = 0; k < 3; ++k)
+            r[k] = center[k] + arm[k];
         vec3::rotate(&state.velocity[3 * i], unit, angle);
         double* d = &state.director[3 * i];
         vec3::rotate(d, unit, angle);
@@ -109,8 +115,10 @@ void set_rigid_rotation(const Model& model, State& state, const double axis[3], 
 void add_random_perturbation(const Model& model, State& state, const RandomPerturbation& p) {
     SplitMix64 random{p.seed};
     for (int i = 0; i < model.masters; ++i) {
-        for (int k = 0; k < 3; ++k) state.position[3 * i + k] += p.displacement * random.symmetric();
-        for (int k = 0; k < 3; ++k) state.velocity[3 * i + k] += p.velocity * random.symmetric();
+        for (int k = 0; k < 3; ++k)
+            state.position[3 * i + k] += p.displacement * random.symmetric();
+        for (int k = 0; k < 3; ++k)
+            state.velocity[3 * i + k] += p.velocity * random.symmetric();
         const double tilt[2] = {p.rotation * random.symmetric(), p.rotation * random.symmetric()};
         const double spin[2] = {p.angular_velocity * random.symmetric(),
                                 p.angular_velocity * random.symmetric()};
@@ -128,11 +136,14 @@ void add_random_perturbation(const Model& model, State& state, const RandomPertu
         // Tilt: rotate d about the tangent axis (-tilt[1] e1 + tilt[0] e2) by its length,
         // so d moves by about tilt[0] e1 + tilt[1] e2.
         double axis[3];
-        for (int k = 0; k < 3; ++k) axis[k] = -tilt[1] * e1[k] + tilt[0] * e2[k];
+        for (int k = 0; k < 3; ++k)
+            axis[k] = -tilt[1] * e1[k] + tilt[0] * e2[k];
         const double angle = vec3::norm(axis);
-        for (int k = 0; k < 3; ++k) w[k] += spin[0] * e1[k] + spin[1] * e2[k];
+        for (int k = 0; k < 3; ++k)
+            w[k] += spin[0] * e1[k] + spin[1] * e2[k];
         if (angle > 0.0) {
-            for (int k = 0; k < 3; ++k) axis[k] /= angle;
+            for (int k = 0; k < 3; ++k)
+                axis[k] /= angle;
             vec3::rotate(d, axis, angle);
             vec3::rotate(w, axis, angle);
         }

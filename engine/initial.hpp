@@ -11,7 +11,8 @@ namespace hmps {
 void set_uniform_velocity(const Model& model, State& state, const double velocity[3]);
 
 // Rigid rotation with angular velocity omega (rad/s, vector) about the point center.
-void set_rigid_spin(const Model& model, State& state, const double omega[3], const double center[3]);
+void set_rigid_spin(const Model& model, State& state, const double omega[3],
+                    const double center[3]);
 
 // v_z = V0 f(x - x0)/f(L): first Euler-Bernoulli cantilever mode, kL = 1.875104 (§8).
 void set_cantilever_mode(const Model& model, State& state, double clamp_x, double length,

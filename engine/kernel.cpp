@@ -39,9 +39,12 @@ inline SlaveGradients gradients(const Model& model, const State& state, int s) {
     return q;
 }
 
-inline double dot(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline double dot(const double* a, const double* b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 
-inline SlaveMeasures measures(const Model& model, int s, const SlaveGradients& q, const double* ds) {
+inline SlaveMeasures measures(const Model& model, int s, const SlaveGradients& q,
+                              const double* ds) {
     const double* metric0 = &model.metric0[3 * s];
     const double* shear0 = &model.shear0[2 * s];
     const double* curvature0 = &model.curvature0[3 * s];
@@ -62,7 +65,8 @@ inline SlaveMeasures measures(const Model& model, int s, const SlaveGradients& q
 SlaveMeasures slave_measures(const Model& model, const State& state, int slave) {
     const SlaveGradients q = gradients(model, state, slave);
     const double length = std::sqrt(dot(q.director_sum, q.director_sum));
-    const double ds[3] = {q.director_sum[0] / length, q.director_sum[1] / length, q.director_sum[2] / length};
+    const double ds[3] = {q.director_sum[0] / length, q.director_sum[1] / length,
+                          q.director_sum[2] / length};
     return measures(model, slave, q, ds);
 }
 
@@ -74,7 +78,8 @@ void slave_pass(const Model& model, State& state) {
     for (int s = 0; s < model.slaves; ++s) {
         const SlaveGradients q = gradients(model, state, s);
         const double length = std::sqrt(dot(q.director_sum, q.director_sum));
-        const double ds[3] = {q.director_sum[0] / length, q.director_sum[1] / length, q.director_sum[2] / length};
+        const double ds[3] = {q.director_sum[0] / length, q.director_sum[1] / length,
+                              q.director_sum[2] / length};
         const SlaveMeasures m = measures(model, s, q, ds);
 
         // Plane-stress resultants N, Q, M = dW/d(eps, gam, kap); eps12 counts twice in eps:eps.
@@ -98,15 +103,18 @@ void slave_pass(const Model& model, State& state) {
         double* w = &state.slave_work[15 * s];
         double qv[3];
         for (int k = 0; k < 3; ++k) {
-            w[k] = area * (n11 * q.g1[k] + n12 * q.g2[k] + q1 * ds[k] + m11 * q.h1[k] + m12 * q.h2[k]);
-            w[3 + k] = area * (n12 * q.g1[k] + n22 * q.g2[k] + q2 * ds[k] + m12 * q.h1[k] + m22 * q.h2[k]);
+            w[k] =
+                area * (n11 * q.g1[k] + n12 * q.g2[k] + q1 * ds[k] + m11 * q.h1[k] + m12 * q.h2[k]);
+            w[3 + k] =
+                area * (n12 * q.g1[k] + n22 * q.g2[k] + q2 * ds[k] + m12 * q.h1[k] + m22 * q.h2[k]);
             w[6 + k] = area * (m11 * q.g1[k] + m12 * q.g2[k]);
             w[9 + k] = area * (m12 * q.g1[k] + m22 * q.g2[k]);
             qv[k] = q1 * q.g1[k] + q2 * q.g2[k];
         }
         const double along = dot(qv, ds);
         const double scale = area / length;
-        for (int k = 0; k < 3; ++k) w[12 + k] = scale * (qv[k] - along * ds[k]);
+        for (int k = 0; k < 3; ++k)
+            w[12 + k] = scale * (qv[k] - along * ds[k]);
     }
 }
 
@@ -130,7 +138,8 @@ void gather_pass(const Model& model, State& state, double kick_dt) {
         }
         if (kick_dt > 0.0) {
             const double a = kick_dt * model.inverse_mass[i];
-            for (int c = 0; c < 3; ++c) state.velocity[3 * i + c] += a * f[c];
+            for (int c = 0; c < 3; ++c)
+                state.velocity[3 * i + c] += a * f[c];
             if (small)
                 director::kick_small(model, state, i, kick_dt);
             else

@@ -38,9 +38,11 @@ void master_frame(const double* normal, double* t1, double* t2) {
     const double x_axis[3] = {1, 0, 0}, y_axis[3] = {0, 1, 0};
     const double* seed = std::fabs(normal[0]) < 0.9 ? x_axis : y_axis;
     const double along = vec3::dot(seed, normal);
-    for (int k = 0; k < 3; ++k) t1[k] = seed[k] - along * normal[k];
+    for (int k = 0; k < 3; ++k)
+        t1[k] = seed[k] - along * normal[k];
     const double length = vec3::norm(t1);
-    for (int k = 0; k < 3; ++k) t1[k] /= length;
+    for (int k = 0; k < 3; ++k)
+        t1[k] /= length;
     vec3::cross(normal, t1, t2);
 }
 
@@ -55,7 +57,8 @@ double face_area(const ShellGeometry& g, int face) {
         const double b[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
         double n[3];
         vec3::cross(a, b, n);
-        for (int k = 0; k < 3; ++k) twice_area[k] += n[k];
+        for (int k = 0; k < 3; ++k)
+            twice_area[k] += n[k];
     }
     return 0.5 * vec3::norm(twice_area);
 }
@@ -83,8 +86,8 @@ std::vector<Bond> collect_bonds(const ShellGeometry& g, const std::vector<double
             const int ca = begin + c, cb = begin + (c + 1) % corners;
             const int a = g.face_vertex[ca], b = g.face_vertex[cb];
             const auto key = std::minmax(a, b);
-            auto [it, inserted] = index.try_emplace({key.first, key.second},
-                                                    static_cast<int>(bonds.size()));
+            auto [it, inserted] =
+                index.try_emplace({key.first, key.second}, static_cast<int>(bonds.size()));
             if (inserted) bonds.push_back(Bond{a, b, {}, {}, 0.0});
             Bond& bond = bonds[it->second];
             if (bond.faces.size() == 2)
@@ -110,8 +113,9 @@ std::vector<StencilPoint> bond_stencil(const ShellGeometry& g, const Bond& bond)
         const Eigen::Vector3d shift = anchor - corner_position(bond.corner_a[k]);
         for (int c = g.face_offset[f]; c < g.face_offset[f + 1]; ++c) {
             const int master = g.face_vertex[c];
-            const bool seen = std::any_of(points.begin(), points.end(),
-                                          [&](const StencilPoint& p) { return p.master == master; });
+            const bool seen = std::any_of(points.begin(), points.end(), [&](const StencilPoint& p) {
+                return p.master == master;
+            });
             if (!seen) points.push_back({master, corner_position(c) + shift});
         }
     }
@@ -123,9 +127,13 @@ std::vector<StencilPoint> bond_stencil(const ShellGeometry& g, const Bond& bond)
 
 } // namespace
 
-double Model::total_area() const { return std::accumulate(slave_area.begin(), slave_area.end(), 0.0); }
+double Model::total_area() const {
+    return std::accumulate(slave_area.begin(), slave_area.end(), 0.0);
+}
 
-double Model::total_mass() const { return std::accumulate(mass.begin(), mass.end(), 0.0); }
+double Model::total_mass() const {
+    return std::accumulate(mass.begin(), mass.end(), 0.0);
+}
 
 Model build_model(const ShellGeometry& g, const ModelSettings& s) {
     check_settings(g, s);
@@ -153,7 +161,8 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
         double* d = &m.reference_director[3 * i];
         const double length = vec3::norm(&g.normal[3 * i]);
         if (!(length > 0.0)) throw std::invalid_argument("geometry: a master has a zero normal");
-        for (int k = 0; k < 3; ++k) d[k] = g.normal[3 * i + k] / length;
+        for (int k = 0; k < 3; ++k)
+            d[k] = g.normal[3 * i + k] / length;
         master_frame(d, &m.tangent1[3 * i], &m.tangent2[3 * i]);
     }
 
@@ -177,11 +186,13 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
     m.inverse_mass.resize(n);
     m.inverse_rotary_inertia.resize(n);
     for (int i = 0; i < n; ++i) {
-        if (!(master_area[i] > 0.0)) throw std::invalid_argument("geometry: a master belongs to no face");
+        if (!(master_area[i] > 0.0))
+            throw std::invalid_argument("geometry: a master belongs to no face");
         m.mass[i] = rho * h * master_area[i];
         m.rotary_inertia[i] = rho * inertia_per_area * master_area[i];
         m.inverse_mass[i] = m.support[i] == Support::free ? 1.0 / m.mass[i] : 0.0;
-        m.inverse_rotary_inertia[i] = m.support[i] == Support::clamp ? 0.0 : 1.0 / m.rotary_inertia[i];
+        m.inverse_rotary_inertia[i] =
+            m.support[i] == Support::clamp ? 0.0 : 1.0 / m.rotary_inertia[i];
     }
 
     const std::vector<Bond> bonds = collect_bonds(g, areas);
@@ -224,7 +235,8 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
             m.stencil_weight.insert(m.stencil_weight.end(), {B[0], B[1]});
             G0 += points[j].position * B.transpose();
             H0 += D * B.transpose();
-            shift += (points[j].position - Eigen::Vector3d(&g.position[3 * master])) * B.transpose();
+            shift +=
+                (points[j].position - Eigen::Vector3d(&g.position[3 * master])) * B.transpose();
             director_sum += D;
         }
         m.stencil_offset.push_back(static_cast<int>(m.stencil_master.size()));
@@ -236,8 +248,7 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
         const Eigen::Matrix2d GH = G0.transpose() * H0;
         m.metric0.insert(m.metric0.end(), {metric(0, 0), metric(1, 1), metric(0, 1)});
         m.shear0.insert(m.shear0.end(), {shear[0], shear[1]});
-        m.curvature0.insert(m.curvature0.end(),
-                            {GH(0, 0), GH(1, 1), 0.5 * (GH(0, 1) + GH(1, 0))});
+        m.curvature0.insert(m.curvature0.end(), {GH(0, 0), GH(1, 1), 0.5 * (GH(0, 1) + GH(1, 0))});
         m.slave_tangent.insert(m.slave_tangent.end(), {t1[0], t1[1], t1[2], t2[0], t2[1], t2[2]});
     }
 
@@ -247,11 +258,13 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
         for (int e = m.stencil_offset[s_index]; e < m.stencil_offset[s_index + 1]; ++e)
             m.entry_slave[e] = s_index;
     m.gather_offset.assign(n + 1, 0);
-    for (int e = 0; e < entries; ++e) ++m.gather_offset[m.stencil_master[e] + 1];
+    for (int e = 0; e < entries; ++e)
+        ++m.gather_offset[m.stencil_master[e] + 1];
     std::partial_sum(m.gather_offset.begin(), m.gather_offset.end(), m.gather_offset.begin());
     m.gather_entry.resize(entries);
     std::vector<int> fill(m.gather_offset.begin(), m.gather_offset.end() - 1);
-    for (int e = 0; e < entries; ++e) m.gather_entry[fill[m.stencil_master[e]]++] = e;
+    for (int e = 0; e < entries; ++e)
+        m.gather_entry[fill[m.stencil_master[e]]++] = e;
     return m;
 }
 

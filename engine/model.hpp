@@ -24,7 +24,7 @@ struct ModelSettings {
     // I' = rho A max(h^3/12, h dx^2/12) (FORMULATION.md §6) instead of rho A h^3/12.
     bool rotary_inertia_scaling = false;
     double small_rotation_bound = 0.3; // rad: largest |theta| the small model accepts
-    std::vector<Support> support;     // per master; empty means all free
+    std::vector<Support> support;      // per master; empty means all free
 };
 
 struct Model {
@@ -42,9 +42,9 @@ struct Model {
 
     // Masters (3 per master unless noted).
     std::vector<double> reference_position, reference_director, tangent1, tangent2;
-    std::vector<double> mass, rotary_inertia;                   // 1 per master
-    std::vector<double> inverse_mass, inverse_rotary_inertia;   // 1 per master, 0 where fixed
-    std::vector<Support> support;                               // 1 per master
+    std::vector<double> mass, rotary_inertia;                 // 1 per master
+    std::vector<double> inverse_mass, inverse_rotary_inertia; // 1 per master, 0 where fixed
+    std::vector<Support> support;                             // 1 per master
 
     // Slaves at bond midpoints (FORMULATION.md §2-3). Stencil entries in CSR form.
     std::vector<int> stencil_offset;    // slaves + 1
@@ -53,11 +53,11 @@ struct Model {
     std::vector<double> slave_area;     // a_s (m^2)
     // Constant part of the surface gradient (3x2, column-major): sum_j s_j B_j^T for the
     // periodic image shifts s_j of the stencil; zero without periodic seams.
-    std::vector<double> gradient_shift;  // 6 per slave
-    std::vector<double> metric0;         // 3 per slave: G0^T G0 as (11, 22, 12)
-    std::vector<double> shear0;          // 2 per slave: G0^T D_s0
-    std::vector<double> curvature0;      // 3 per slave: sym(G0^T H0) as (11, 22, 12)
-    std::vector<double> slave_tangent;   // 6 per slave: reference frame t1, t2 of the slave
+    std::vector<double> gradient_shift; // 6 per slave
+    std::vector<double> metric0;        // 3 per slave: G0^T G0 as (11, 22, 12)
+    std::vector<double> shear0;         // 2 per slave: G0^T D_s0
+    std::vector<double> curvature0;     // 3 per slave: sym(G0^T H0) as (11, 22, 12)
+    std::vector<double> slave_tangent;  // 6 per slave: reference frame t1, t2 of the slave
 
     // Master -> stencil-entry lists, so forces are gathered in a fixed order (no atomics,
     // identical results for any thread count).

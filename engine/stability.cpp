@@ -23,8 +23,10 @@ struct LinearisedSystem {
     explicit LinearisedSystem(const Model& m) : model(m), rest(make_rest_state(m)), probe(rest) {
         inverse_sqrt_mass.resize(5 * m.masters);
         for (int i = 0; i < m.masters; ++i) {
-            for (int k = 0; k < 3; ++k) inverse_sqrt_mass[5 * i + k] = std::sqrt(m.inverse_mass[i]);
-            for (int k = 3; k < 5; ++k) inverse_sqrt_mass[5 * i + k] = std::sqrt(m.inverse_rotary_inertia[i]);
+            for (int k = 0; k < 3; ++k)
+                inverse_sqrt_mass[5 * i + k] = std::sqrt(m.inverse_mass[i]);
+            for (int k = 3; k < 5; ++k)
+                inverse_sqrt_mass[5 * i + k] = std::sqrt(m.inverse_rotary_inertia[i]);
         }
     }
 
@@ -35,17 +37,20 @@ struct LinearisedSystem {
         for (int i = 0; i < m.masters; ++i) {
             const double* w = &inverse_sqrt_mass[5 * i];
             for (int k = 0; k < 3; ++k)
-                probe.position[3 * i + k] = m.reference_position[3 * i + k] + epsilon * w[k] * y[5 * i + k];
+                probe.position[3 * i + k] =
+                    m.reference_position[3 * i + k] + epsilon * w[k] * y[5 * i + k];
             const double a = epsilon * w[3] * y[5 * i + 3], b = epsilon * w[4] * y[5 * i + 4];
             for (int k = 0; k < 3; ++k)
-                probe.director[3 * i + k] = m.reference_director[3 * i + k] + a * m.tangent1[3 * i + k] + b * m.tangent2[3 * i + k];
+                probe.director[3 * i + k] = m.reference_director[3 * i + k] +
+                                            a * m.tangent1[3 * i + k] + b * m.tangent2[3 * i + k];
         }
         compute_forces(m, probe);
         for (int i = 0; i < m.masters; ++i) {
             const double* w = &inverse_sqrt_mass[5 * i];
             const double* f = &probe.force[3 * i];
             const double* g = &probe.director_force[3 * i];
-            for (int k = 0; k < 3; ++k) out[5 * i + k] = w[k] * f[k];
+            for (int k = 0; k < 3; ++k)
+                out[5 * i + k] = w[k] * f[k];
             double along1 = 0, along2 = 0;
             for (int k = 0; k < 3; ++k) {
                 along1 += m.tangent1[3 * i + k] * g[k];
@@ -58,7 +63,8 @@ struct LinearisedSystem {
 
     // A y = M^-1/2 K M^-1/2 y by central differences; y has unit norm, and epsilon makes the
     // largest displacement 1e-7 of the spacing, far below any nonlinearity, far above round-off.
-    void apply(const std::vector<double>& y, std::vector<double>& out, std::vector<double>& scratch) {
+    void apply(const std::vector<double>& y, std::vector<double>& out,
+               std::vector<double>& scratch) {
         double largest = 0;
         for (int i = 0; i < model.masters; ++i)
             for (int k = 0; k < 3; ++k)
@@ -66,13 +72,15 @@ struct LinearisedSystem {
         const double epsilon = largest > 0 ? 1e-7 * model.spacing / largest : 1e-7;
         weighted_force(y, epsilon, out);
         weighted_force(y, -epsilon, scratch);
-        for (std::size_t a = 0; a < out.size(); ++a) out[a] = -(out[a] - scratch[a]) / (2 * epsilon);
+        for (std::size_t a = 0; a < out.size(); ++a)
+            out[a] = -(out[a] - scratch[a]) / (2 * epsilon);
     }
 };
 
 double dot(const std::vector<double>& a, const std::vector<double>& b) {
     double sum = 0;
-    for (std::size_t k = 0; k < a.size(); ++k) sum += a[k] * b[k];
+    for (std::size_t k = 0; k < a.size(); ++k)
+        sum += a[k] * b[k];
     return sum;
 }
 
@@ -101,24 +109,28 @@ double highest_frequency(const Model& model, int iterations) {
     std::uint64_t seed = 0x2545F4914F6CDD1DULL;
     for (std::size_t a = 0; a < size; ++a) {
         seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
-        v[a] = system.inverse_sqrt_mass[a] > 0 ? static_cast<double>(seed >> 11) * 0x1.0p-53 - 0.5 : 0.0;
+        v[a] = system.inverse_sqrt_mass[a] > 0 ? static_cast<double>(seed >> 11) * 0x1.0p-53 - 0.5
+                                               : 0.0;
     }
     const double start_norm = std::sqrt(dot(v, v));
     if (start_norm == 0.0) return 0.0; // everything fixed
-    for (double& x : v) x /= start_norm;
+    for (double& x : v)
+        x /= start_norm;
 
     std::vector<double> alpha, beta;
     double beta_previous = 0.0;
     for (int j = 0; j < iterations; ++j) {
         system.apply(v, w, scratch);
         const double a = dot(w, v);
-        for (std::size_t k = 0; k < size; ++k) w[k] -= a * v[k] + beta_previous * previous[k];
+        for (std::size_t k = 0; k < size; ++k)
+            w[k] -= a * v[k] + beta_previous * previous[k];
         alpha.push_back(a);
         const double b = std::sqrt(dot(w, w));
         if (b < 1e-12 * std::fabs(a)) break; // invariant subspace found: the Ritz values are exact
         beta.push_back(b);
         previous.swap(v);
-        for (std::size_t k = 0; k < size; ++k) v[k] = w[k] / b;
+        for (std::size_t k = 0; k < size; ++k)
+            v[k] = w[k] / b;
         beta_previous = b;
     }
     const int k = static_cast<int>(alpha.size());

@@ -49,7 +49,8 @@ void finish_state_edit(const Model& model, State& state) {
             }
             // Keep w perpendicular to d: a spin about the director itself carries no energy.
             const double along = d[0] * w[0] + d[1] * w[1] + d[2] * w[2];
-            for (int k = 0; k < 3; ++k) w[k] -= along * d[k];
+            for (int k = 0; k < 3; ++k)
+                w[k] -= along * d[k];
         }
     }
     compute_forces(model, state);

@@ -14,7 +14,8 @@ struct State {
     std::vector<double> position, velocity; // 3 per master
     std::vector<double> director;           // 3 per master, unit
     std::vector<double> angular_velocity;   // 3 per master, finite model only (perpendicular to d)
-    std::vector<double> theta, theta_rate;  // 2 per master, small model only (reference tangent frame)
+    std::vector<double> theta,
+        theta_rate; // 2 per master, small model only (reference tangent frame)
 
     std::vector<double> force;          // 3 per master: -dU/dr
     std::vector<double> director_force; // 3 per master: -dU/dd

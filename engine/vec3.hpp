@@ -5,7 +5,9 @@
 
 namespace hmps::vec3 {
 
-inline double dot(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline double dot(const double* a, const double* b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 
 inline void cross(const double* a, const double* b, double* out) {
     const double x = a[1] * b[2] - a[2] * b[1];
@@ -14,7 +16,9 @@ inline void cross(const double* a, const double* b, double* out) {
     out[0] = x, out[1] = y, out[2] = z;
 }
 
-inline double norm(const double* a) { return std::sqrt(dot(a, a)); }
+inline double norm(const double* a) {
+    return std::sqrt(dot(a, a));
+}
 
 // Rotates v in place about the unit axis by angle (Rodrigues' formula).
 inline void rotate(double* v, const double* axis, double angle) {
@@ -22,7 +26,8 @@ inline void rotate(double* v, const double* axis, double angle) {
     double axv[3];
     cross(axis, v, axv);
     const double along = dot(axis, v) * (1.0 - c);
-    for (int k = 0; k < 3; ++k) v[k] = v[k] * c + axv[k] * s + axis[k] * along;
+    for (int k = 0; k < 3; ++k)
+        v[k] = v[k] * c + axv[k] * s + axis[k] * along;
 }
 
 } // namespace hmps::vec3

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "engine/diagnostics.hpp"
+#include "engine/director.hpp"
 #include "engine/forces.hpp"
 #include "engine/geometry.hpp"
 #include "engine/initial.hpp"
@@ -33,7 +34,8 @@ inline Model plate_model(const PlateSpec& p) {
     settings.rotations = p.rotations;
     if (p.clamp_x_min) {
         settings.support.assign(geometry.masters(), Support::free);
-        for (int i : select_edge(geometry, Edge::x_min)) settings.support[i] = Support::clamp;
+        for (int i : select_edge(geometry, Edge::x_min))
+            settings.support[i] = Support::clamp;
     }
     return build_model(geometry, settings);
 }
@@ -44,21 +46,14 @@ inline Eigen::VectorXd generalised_force(const Model& model, State& state) {
     compute_forces(model, state);
     const int n = model.masters;
     Eigen::VectorXd q(5 * n);
-    for (int i = 0; i < 3 * n; ++i) q[i] = state.force[i];
+    for (int i = 0; i < 3 * n; ++i)
+        q[i] = state.force[i];
     for (int i = 0; i < n; ++i) {
-        const double t = state.theta[2 * i], u = state.theta[2 * i + 1];
-        const double c = std::sqrt(1.0 - t * t - u * u);
-        const double* t1 = &model.tangent1[3 * i];
-        const double* t2 = &model.tangent2[3 * i];
-        const double* D = &model.reference_director[3 * i];
-        const double* g = &state.director_force[3 * i];
-        double a = 0, b = 0;
-        for (int k = 0; k < 3; ++k) {
-            a += (t1[k] - t / c * D[k]) * g[k];
-            b += (t2[k] - u / c * D[k]) * g[k];
-        }
-        q[3 * n + 2 * i] = a;
-        q[3 * n + 2 * i + 1] = b;
+        double j1[3], j2[3];
+        director::theta_jacobian(model, state, i, j1, j2);
+        const Eigen::Vector3d g(&state.director_force[3 * i]);
+        q[3 * n + 2 * i] = Eigen::Vector3d(j1).dot(g);
+        q[3 * n + 2 * i + 1] = Eigen::Vector3d(j2).dot(g);
     }
     return q;
 }
@@ -70,12 +65,7 @@ inline void perturb_coordinate(const Model& model, State& state, int dof, double
         return;
     }
     state.theta[dof - 3 * n] += amount;
-    const int i = (dof - 3 * n) / 2;
-    const double t = state.theta[2 * i], u = state.theta[2 * i + 1];
-    const double c = std::sqrt(1.0 - t * t - u * u);
-    for (int k = 0; k < 3; ++k)
-        state.director[3 * i + k] = t * model.tangent1[3 * i + k] + u * model.tangent2[3 * i + k] +
-                                    c * model.reference_director[3 * i + k];
+    director::director_from_theta(model, state, (dof - 3 * n) / 2);
 }
 
 // Stiffness K = -d(generalised force)/dq at the rest state, by central differences of the
@@ -101,13 +91,15 @@ inline Eigen::VectorXd squared_frequencies(const Model& model) {
     const int n = model.masters;
     Eigen::VectorXd inverse_sqrt_mass(5 * n);
     for (int i = 0; i < n; ++i) {
-        for (int k = 0; k < 3; ++k) inverse_sqrt_mass[3 * i + k] = 1.0 / std::sqrt(model.mass[i]);
+        for (int k = 0; k < 3; ++k)
+            inverse_sqrt_mass[3 * i + k] = 1.0 / std::sqrt(model.mass[i]);
         for (int k = 0; k < 2; ++k)
             inverse_sqrt_mass[3 * n + 2 * i + k] = 1.0 / std::sqrt(model.rotary_inertia[i]);
     }
     const Eigen::MatrixXd scaled =
         inverse_sqrt_mass.asDiagonal() * K * inverse_sqrt_mass.asDiagonal();
-    return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(scaled, Eigen::EigenvaluesOnly).eigenvalues();
+    return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(scaled, Eigen::EigenvaluesOnly)
+        .eigenvalues();
 }
 
 } // namespace hmps::test

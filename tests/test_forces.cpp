@@ -55,7 +55,8 @@ GradientError gradient_error(const Model& model, const State& state) {
 
 int count_below(const Eigen::VectorXd& values, double threshold) {
     int count = 0;
-    for (double v : values) count += std::fabs(v) < threshold ? 1 : 0;
+    for (double v : values)
+        count += std::fabs(v) < threshold ? 1 : 0;
     return count;
 }
 
@@ -69,7 +70,8 @@ TEST_CASE("forces and director forces are the exact gradients of U", "[forces]")
         const Model model = plate_model(spec);
         for (std::uint64_t seed : {1u, 2u, 3u}) {
             const GradientError e = gradient_error(model, perturbed_state(model, seed));
-            INFO("rotations " << (rotations == Rotations::small ? "small" : "finite") << " seed " << seed);
+            INFO("rotations " << (rotations == Rotations::small ? "small" : "finite") << " seed "
+                              << seed);
             CHECK(e.position < 1e-6);
             CHECK(e.director < 1e-6);
         }
@@ -106,7 +108,8 @@ TEST_CASE("a free 8x8 plate has exactly the 6 rigid zero modes", "[forces][zero-
     CHECK(w2[6] > 1e-6 * largest);
 }
 
-TEST_CASE("a periodic 8x8 patch has exactly the 3 translational zero modes", "[forces][zero-modes]") {
+TEST_CASE("a periodic 8x8 patch has exactly the 3 translational zero modes",
+          "[forces][zero-modes]") {
     PlateSpec spec;
     spec.size_x = spec.size_y = 8 * 0.125;
     spec.periodic = true;
@@ -118,17 +121,20 @@ TEST_CASE("a periodic 8x8 patch has exactly the 3 translational zero modes", "[f
     CHECK(w2[3] > 1e-6 * largest);
 }
 
-TEST_CASE("an affine deformation gives the exact uniform membrane strain at every slave", "[forces][patch]") {
+TEST_CASE("an affine deformation gives the exact uniform membrane strain at every slave",
+          "[forces][patch]") {
     PlateSpec spec;
     spec.size_x = 1.0, spec.size_y = 0.75;
     const Model model = plate_model(spec);
     // r = F X + c with stretch, shear and an out-of-plane tilt.
-    const Eigen::Matrix3d F = (Eigen::Matrix3d() << 1.10, 0.20, 0.0, -0.05, 0.95, 0.0, 0.30, 0.10, 1.0).finished();
+    const Eigen::Matrix3d F =
+        (Eigen::Matrix3d() << 1.10, 0.20, 0.0, -0.05, 0.95, 0.0, 0.30, 0.10, 1.0).finished();
     const Eigen::Vector3d c(0.3, -0.2, 0.1);
     State state = make_rest_state(model);
     for (int i = 0; i < model.masters; ++i) {
         const Eigen::Vector3d x = F * Eigen::Vector3d(&model.reference_position[3 * i]) + c;
-        for (int k = 0; k < 3; ++k) state.position[3 * i + k] = x[k];
+        for (int k = 0; k < 3; ++k)
+            state.position[3 * i + k] = x[k];
     }
     compute_forces(model, state);
     Eigen::Matrix3d expected = 0.5 * (F.transpose() * F - Eigen::Matrix3d::Identity());
@@ -138,12 +144,16 @@ TEST_CASE("an affine deformation gives the exact uniform membrane strain at ever
     for (int s = 0; s < model.slaves; ++s) {
         double strain[9];
         slave_membrane_strain(model, state, s, strain);
-        worst = std::max(worst, (Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(strain) - expected).cwiseAbs().maxCoeff());
+        worst = std::max(
+            worst, (Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(strain) - expected)
+                       .cwiseAbs()
+                       .maxCoeff());
     }
     CHECK(worst < 1e-12);
 }
 
-TEST_CASE("a rigid rotation by a large angle leaves U unchanged (finite model)", "[forces][objectivity]") {
+TEST_CASE("a rigid rotation by a large angle leaves U unchanged (finite model)",
+          "[forces][objectivity]") {
     PlateSpec spec;
     spec.size_x = 0.75, spec.size_y = 0.5, spec.rotations = Rotations::finite;
     const Model model = plate_model(spec);
@@ -154,7 +164,8 @@ TEST_CASE("a rigid rotation by a large angle leaves U unchanged (finite model)",
     // Strains are O(1e-16) after rotation; compare with the energy of a 1e-6 strain.
     const double tiny_strain_energy = 0.5 * model.membrane_stiffness * model.total_area() * 1e-12;
     CHECK(energies(model, rest).strain() < 1e-8 * tiny_strain_energy);
-    for (double f : rest.force) CHECK(std::fabs(f) < 1e-6);
+    for (double f : rest.force)
+        CHECK(std::fabs(f) < 1e-6);
 
     State deformed = perturbed_state(model, 11);
     const double before = energies(model, deformed).strain();

@@ -24,7 +24,8 @@ TEST_CASE("a rectangle has (nx+1)(ny+1) masters, nx*ny quads and +z normals", "[
     CHECK(g.masters() == 5 * 3);
     CHECK(g.faces() == 4 * 2);
     CHECK(g.spacing == Approx(0.5));
-    for (int i = 0; i < g.masters(); ++i) CHECK(g.normal[3 * i + 2] == 1.0);
+    for (int i = 0; i < g.masters(); ++i)
+        CHECK(g.normal[3 * i + 2] == 1.0);
     // Corners as seen from the faces equal the master positions without periodic seams.
     for (std::size_t c = 0; c < g.face_vertex.size(); ++c)
         for (int k = 0; k < 3; ++k)
@@ -49,7 +50,8 @@ TEST_CASE("edges and boxes select the masters on them", "[geometry]") {
     CHECK(select_edge(g, Edge::x_max).size() == 3);
     CHECK(select_edge(g, Edge::y_min).size() == 5);
     CHECK(select_edge(g, Edge::y_max).size() == 5);
-    for (int i : select_edge(g, Edge::x_max)) CHECK(g.position[3 * i] == Approx(2.0));
+    for (int i : select_edge(g, Edge::x_max))
+        CHECK(g.position[3 * i] == Approx(2.0));
     const Box box{{0.4, 0.4, -1}, {1.1, 0.6, 1}};
     CHECK(select_box(g, box).size() == 2); // x = 0.5, 1.0 at y = 0.5
     const Box empty{{0.1, 0.1, -1}, {0.2, 0.2, 1}};

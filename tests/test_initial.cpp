@@ -15,7 +15,8 @@ TEST_CASE("a uniform velocity carries momentum M v and no strain", "[initial]") 
     const double v[3] = {0.1, -0.2, 0.3};
     set_uniform_velocity(model, state, v);
     const Momenta p = momenta(model, state);
-    for (int k = 0; k < 3; ++k) CHECK(p.linear[k] == Approx(model.total_mass() * v[k]));
+    for (int k = 0; k < 3; ++k)
+        CHECK(p.linear[k] == Approx(model.total_mass() * v[k]));
     CHECK(energies(model, state).kinetic_translational == Approx(0.5 * model.total_mass() * 0.14));
 }
 
@@ -32,7 +33,8 @@ TEST_CASE("a rigid spin turns the directors with the plate (finite model)", "[in
     const int steps = 500;
     const double rate = 1.5, angle = rate * dt * steps;
     REQUIRE(angle > 0.5);
-    for (int n = 0; n < steps; ++n) step(model, state, dt);
+    for (int n = 0; n < steps; ++n)
+        step(model, state, dt);
     // Centrifugal strain is O(rho omega^2 L^2 / E) ~ 1e-3: directors stay within that of
     // the rigidly rotated normal.
     const double axis[3] = {omega[0] / rate, omega[1] / rate, omega[2] / rate};
@@ -41,9 +43,13 @@ TEST_CASE("a rigid spin turns the directors with the plate (finite model)", "[in
         double expected[3] = {0, 0, 1};
         const double c = std::cos(angle), s = std::sin(angle);
         const double along = axis[2] * (1 - c);
-        const double turned[3] = {axis[1] * s + axis[0] * along, -axis[0] * s + axis[1] * along, c + axis[2] * along};
-        for (int k = 0; k < 3; ++k) expected[k] = turned[k];
-        const double dot = expected[0] * state.director[3 * i] + expected[1] * state.director[3 * i + 1] + expected[2] * state.director[3 * i + 2];
+        const double turned[3] = {axis[1] * s + axis[0] * along, -axis[0] * s + axis[1] * along,
+                                  c + axis[2] * along};
+        for (int k = 0; k < 3; ++k)
+            expected[k] = turned[k];
+        const double dot = expected[0] * state.director[3 * i] +
+                           expected[1] * state.director[3 * i + 1] +
+                           expected[2] * state.director[3 * i + 2];
         worst = std::max(worst, std::acos(std::min(1.0, dot)));
     }
     CHECK(worst < 0.01);
@@ -70,8 +76,10 @@ TEST_CASE("the cantilever mode gives the tip the amplitude and the clamp nothing
     const double tip[3] = {10, 5, 0}, middle[3] = {5, 5, 0};
     CHECK(state.velocity[3 * nearest_master(model, tip) + 2] == Approx(0.01));
     // f(L/2)/f(L) of the first Euler-Bernoulli mode is 0.339523.
-    CHECK(state.velocity[3 * nearest_master(model, middle) + 2] == Approx(0.01 * 0.339523).epsilon(1e-5));
-    for (int i : std::vector<int>{0, 11, 22}) CHECK(state.velocity[3 * i + 2] == 0.0);
+    CHECK(state.velocity[3 * nearest_master(model, middle) + 2] ==
+          Approx(0.01 * 0.339523).epsilon(1e-5));
+    for (int i : std::vector<int>{0, 11, 22})
+        CHECK(state.velocity[3 * i + 2] == 0.0);
 }
 
 TEST_CASE("a random perturbation is reproducible from its seed", "[initial]") {

@@ -33,7 +33,8 @@ State randomly_moving(const Model& model) {
 }
 
 double vector_distance(const double* a, const double* b) {
-    return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+    return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                     (a[2] - b[2]) * (a[2] - b[2]));
 }
 
 // Largest |E(t) - E(0)| / E(0) over a run of the given physical duration.
@@ -59,19 +60,24 @@ TEST_CASE("momenta are conserved to round-off on a free plate", "[integrator][co
         const Momenta before = momenta(model, state);
         double linear_scale = 0, angular_scale = 0;
         for (int i = 0; i < model.masters; ++i) {
-            const double speed = std::sqrt(std::pow(state.velocity[3 * i], 2) + std::pow(state.velocity[3 * i + 1], 2) + std::pow(state.velocity[3 * i + 2], 2));
+            const double speed = std::sqrt(std::pow(state.velocity[3 * i], 2) +
+                                           std::pow(state.velocity[3 * i + 1], 2) +
+                                           std::pow(state.velocity[3 * i + 2], 2));
             linear_scale += model.mass[i] * speed;
-            angular_scale += model.mass[i] * speed * 1.5 + model.rotary_inertia[i] * 0.05 / model.spacing;
+            angular_scale +=
+                model.mass[i] * speed * 1.5 + model.rotary_inertia[i] * 0.05 / model.spacing;
         }
         const double dt = 0.9 * stable_time_step(model);
-        for (int n = 0; n < 2000; ++n) step(model, state, dt);
+        for (int n = 0; n < 2000; ++n)
+            step(model, state, dt);
         const Momenta after = momenta(model, state);
         INFO((rotations == Rotations::small ? "small" : "finite"));
         CHECK(vector_distance(before.linear, after.linear) < 1e-12 * linear_scale);
         if (rotations == Rotations::finite) {
             CHECK(vector_distance(before.angular, after.angular) < 1e-12 * angular_scale);
         } else {
-            // theta lives in the plate's tangent frame: only rotation about the normal is a symmetry.
+            // theta lives in the plate's tangent frame: only rotation about the normal is a
+            // symmetry.
             CHECK(std::fabs(before.angular[2] - after.angular[2]) < 1e-12 * angular_scale);
         }
     }
@@ -83,7 +89,8 @@ TEST_CASE("energy error is bounded and second order in dt", "[integrator][conser
         const double duration = 400 * stable_time_step(model);
         const double coarse = max_energy_error(model, 0.25, duration);
         const double fine = max_energy_error(model, 0.125, duration);
-        INFO((rotations == Rotations::small ? "small" : "finite") << ": " << coarse << " -> " << fine);
+        INFO((rotations == Rotations::small ? "small" : "finite")
+             << ": " << coarse << " -> " << fine);
         // A white-noise state puts energy in the highest modes, where omega dt is largest.
         CHECK(coarse < 0.02);
         CHECK(coarse / fine == Approx(4.0).epsilon(0.2));
@@ -100,7 +107,8 @@ TEST_CASE("energy error does not drift over a long run", "[integrator][conservat
     for (int n = 0; n < steps; ++n) {
         step(model, state, dt);
         const double error = std::fabs(energies(model, state).total() - initial) / initial;
-        (n < steps / 2 ? first_half : second_half) = std::max(n < steps / 2 ? first_half : second_half, error);
+        (n < steps / 2 ? first_half : second_half) =
+            std::max(n < steps / 2 ? first_half : second_half, error);
     }
     // The white-noise state swings by omega^2 dt^2 / 8 in its top modes at safety 0.9; what
     // matters is that the swing is bounded: no drift from the first half to the second.
@@ -108,7 +116,8 @@ TEST_CASE("energy error does not drift over a long run", "[integrator][conservat
     CHECK(second_half < 1.5 * first_half);
 }
 
-TEST_CASE("the stable step estimate matches 2/omega_max of the linearised cantilever", "[integrator][time-step]") {
+TEST_CASE("the stable step estimate matches 2/omega_max of the linearised cantilever",
+          "[integrator][time-step]") {
     PlateSpec spec;
     spec.size_x = spec.size_y = 10.0, spec.spacing = 1.0, spec.thickness = 2.0;
     spec.material = {1.0e6, 0.4, 1000.0};
@@ -123,21 +132,27 @@ TEST_CASE("the stable step estimate matches 2/omega_max of the linearised cantil
         const int i = a < 3 * n ? a / 3 : (a - 3 * n) / 2;
         if (model.support[i] != Support::free) continue;
         free_dofs.push_back(a);
-        inverse_sqrt_mass.push_back(1.0 / std::sqrt(a < 3 * n ? model.mass[i] : model.rotary_inertia[i]));
+        inverse_sqrt_mass.push_back(1.0 /
+                                    std::sqrt(a < 3 * n ? model.mass[i] : model.rotary_inertia[i]));
     }
     const int m = static_cast<int>(free_dofs.size());
     Eigen::MatrixXd scaled(m, m);
     for (int a = 0; a < m; ++a)
         for (int b = 0; b < m; ++b)
-            scaled(a, b) = inverse_sqrt_mass[a] * K(free_dofs[a], free_dofs[b]) * inverse_sqrt_mass[b];
-    const double omega_max = std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(scaled, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff());
+            scaled(a, b) =
+                inverse_sqrt_mass[a] * K(free_dofs[a], free_dofs[b]) * inverse_sqrt_mass[b];
+    const double omega_max =
+        std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(scaled, Eigen::EigenvaluesOnly)
+                      .eigenvalues()
+                      .maxCoeff());
     const double wave_speed = std::sqrt(1.0e6 / (1000.0 * (1 - 0.16)));
     const double measured = 2.0 / omega_max;
     CHECK(measured / (spec.spacing / wave_speed) == Approx(1.17).epsilon(0.05));
     CHECK(stable_time_step(model) == Approx(measured).epsilon(0.05));
 }
 
-TEST_CASE("the rotation limit governs thin plates and matches 2/omega_max", "[integrator][time-step]") {
+TEST_CASE("the rotation limit governs thin plates and matches 2/omega_max",
+          "[integrator][time-step]") {
     PlateSpec spec;
     spec.size_x = spec.size_y = 7 * 0.125, spec.thickness = 0.01; // h << dx
     const Model model = plate_model(spec);
@@ -147,7 +162,8 @@ TEST_CASE("the rotation limit governs thin plates and matches 2/omega_max", "[in
     CHECK(stable_time_step(model) == Approx(2.0 / omega_max).epsilon(0.05));
 }
 
-TEST_CASE("Lanczos finds omega_max where the formula of §6 is too optimistic", "[integrator][time-step]") {
+TEST_CASE("Lanczos finds omega_max where the formula of §6 is too optimistic",
+          "[integrator][time-step]") {
     // h = dx: the membrane and director-rotation limits meet and couple, and
     // min(1.17 dx/c, 2/omega_rot) overestimates the stable step by about 12 %.
     PlateSpec spec;
@@ -167,7 +183,8 @@ TEST_CASE("a step above the stable limit grows, one below it does not", "[integr
     const auto growth = [&](double dt) {
         State state = randomly_moving(model);
         const double initial = energies(model, state).total();
-        for (int n = 0; n < 3000; ++n) step(model, state, dt);
+        for (int n = 0; n < 3000; ++n)
+            step(model, state, dt);
         return energies(model, state).total() / initial;
     };
     CHECK(growth(0.98 * limit) < 1.1);
@@ -187,8 +204,10 @@ TEST_CASE("a checkerboard perturbation does not grow", "[integrator][zero-modes]
     for (int component : {0, 1, 2}) {
         State state = make_rest_state(model);
         for (int i = 0; i < model.masters; ++i) {
-            const int ix = static_cast<int>(std::lround(model.reference_position[3 * i] / model.spacing));
-            const int iy = static_cast<int>(std::lround(model.reference_position[3 * i + 1] / model.spacing));
+            const int ix =
+                static_cast<int>(std::lround(model.reference_position[3 * i] / model.spacing));
+            const int iy =
+                static_cast<int>(std::lround(model.reference_position[3 * i + 1] / model.spacing));
             state.velocity[3 * i + component] = ((ix + iy) % 2 ? speed : -speed);
         }
         finish_state_edit(model, state);
@@ -197,8 +216,10 @@ TEST_CASE("a checkerboard perturbation does not grow", "[integrator][zero-modes]
             step(model, state, dt);
             double largest = 0;
             for (int i = 0; i < model.masters; ++i)
-                largest = std::max(largest, std::fabs(state.position[3 * i + component] - model.reference_position[3 * i + component]));
-            (n < steps / 2 ? first_half : second_half) = std::max(n < steps / 2 ? first_half : second_half, largest);
+                largest = std::max(largest, std::fabs(state.position[3 * i + component] -
+                                                      model.reference_position[3 * i + component]));
+            (n < steps / 2 ? first_half : second_half) =
+                std::max(n < steps / 2 ? first_half : second_half, largest);
         }
         INFO("component " << component);
         CHECK(second_half < 1.5 * first_half);
@@ -210,12 +231,14 @@ TEST_CASE("finite directors stay unit and their angular velocity perpendicular",
     const Model model = free_plate(Rotations::finite);
     State state = randomly_moving(model);
     const double dt = 0.9 * stable_time_step(model);
-    for (int n = 0; n < 2000; ++n) step(model, state, dt);
+    for (int n = 0; n < 2000; ++n)
+        step(model, state, dt);
     double worst_length = 0, worst_along = 0;
     for (int i = 0; i < model.masters; ++i) {
         const double* d = &state.director[3 * i];
         const double* w = &state.angular_velocity[3 * i];
-        worst_length = std::max(worst_length, std::fabs(std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - 1));
+        worst_length = std::max(worst_length,
+                                std::fabs(std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - 1));
         worst_along = std::max(worst_along, std::fabs(d[0] * w[0] + d[1] * w[1] + d[2] * w[2]));
     }
     CHECK(worst_length < 1e-12);
@@ -229,13 +252,15 @@ TEST_CASE("results are bit-identical on 1 and 2 threads", "[integrator][determin
         const auto run = [&](int threads) {
             omp_set_num_threads(threads);
             State state = randomly_moving(model);
-            for (int n = 0; n < 500; ++n) step(model, state, dt);
+            for (int n = 0; n < 500; ++n)
+                step(model, state, dt);
             return state;
         };
         const State one = run(1), two = run(2);
         omp_set_num_threads(omp_get_num_procs());
         const auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
-            return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+            return a.size() == b.size() &&
+                   std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
         };
         CHECK(same(one.position, two.position));
         CHECK(same(one.velocity, two.velocity));

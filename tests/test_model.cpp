@@ -21,7 +21,8 @@ TEST_CASE("areas and masses are tributary and add up to the plate", "[model]") {
     CHECK(model.mass[nearest_master(model, corner)] == Approx(rho_h * cell / 4));
     CHECK(model.mass[nearest_master(model, edge)] == Approx(rho_h * cell / 2));
     CHECK(model.mass[nearest_master(model, inside)] == Approx(rho_h * cell));
-    CHECK(model.rotary_inertia[nearest_master(model, inside)] == Approx(1000.0 * std::pow(0.05, 3) / 12 * cell));
+    CHECK(model.rotary_inertia[nearest_master(model, inside)] ==
+          Approx(1000.0 * std::pow(0.05, 3) / 12 * cell));
     // Bond diamonds: dx^2/2 inside, dx^2/4 on the boundary.
     int inner = 0, boundary = 0;
     for (double a : model.slave_area) {
@@ -55,7 +56,8 @@ TEST_CASE("least-squares weights reproduce constants and linear fields exactly",
         for (int e = model.stencil_offset[s]; e < model.stencil_offset[s + 1]; ++e) {
             const Eigen::Vector2d B(model.stencil_weight[2 * e], model.stencil_weight[2 * e + 1]);
             sum += B;
-            G += Eigen::Vector3d(&model.reference_position[3 * model.stencil_master[e]]) * B.transpose();
+            G += Eigen::Vector3d(&model.reference_position[3 * model.stencil_master[e]]) *
+                 B.transpose();
         }
         CHECK(sum.norm() < 1e-12 / model.spacing);
         // G0 = [t1 t2]: the gradient of the identity map is the slave's tangent frame.
@@ -76,7 +78,8 @@ TEST_CASE("gather lists visit every stencil entry once", "[model]") {
             ++seen[e];
             CHECK(model.stencil_master[e] == i);
         }
-    for (int count : seen) CHECK(count == 1);
+    for (int count : seen)
+        CHECK(count == 1);
 }
 
 TEST_CASE("supports zero the inverse masses they fix", "[model]") {
@@ -107,7 +110,8 @@ TEST_CASE("rotary-inertia scaling raises thin-shell inertia to rho A h dx^2/12",
     settings.rotary_inertia_scaling = false;
     const Model plain = build_model(g, settings);
     CHECK(scaled.rotary_inertia_scaled);
-    CHECK(scaled.rotary_inertia[20] / plain.rotary_inertia[20] == Approx(0.125 * 0.125 / (0.01 * 0.01)));
+    CHECK(scaled.rotary_inertia[20] / plain.rotary_inertia[20] ==
+          Approx(0.125 * 0.125 / (0.01 * 0.01)));
     // The step is restored to about dx/c (FORMULATION.md §6 quotes 1.1; the scaled inertia
     // behaves like h = dx, where the two limits couple: 1.03 measured at nu = 0.3), and it
     // is still 2/omega_max.

@@ -15,10 +15,13 @@ TEST_CASE("the rest state has no energy and no force", "[state]") {
         const Model model = plate_model(spec);
         const State state = make_rest_state(model);
         CHECK(energies(model, state).total() == 0.0);
-        for (double f : state.force) CHECK(std::fabs(f) < 1e-9);
-        for (double g : state.director_force) CHECK(std::fabs(g) < 1e-9);
+        for (double f : state.force)
+            CHECK(std::fabs(f) < 1e-9);
+        for (double g : state.director_force)
+            CHECK(std::fabs(g) < 1e-9);
         CHECK(state.theta.size() == (rotations == Rotations::small ? 2u * model.masters : 0u));
-        CHECK(state.angular_velocity.size() == (rotations == Rotations::finite ? 3u * model.masters : 0u));
+        CHECK(state.angular_velocity.size() ==
+              (rotations == Rotations::finite ? 3u * model.masters : 0u));
     }
 }
 
@@ -37,7 +40,8 @@ TEST_CASE("editing a state keeps fixed degrees of freedom fixed", "[state]") {
             for (int k = 0; k < 3; ++k) {
                 CHECK(state.position[3 * i + k] == model.reference_position[3 * i + k]);
                 CHECK(state.velocity[3 * i + k] == 0.0);
-                CHECK(state.director[3 * i + k] == Approx(model.reference_director[3 * i + k]).margin(1e-15));
+                CHECK(state.director[3 * i + k] ==
+                      Approx(model.reference_director[3 * i + k]).margin(1e-15));
             }
         }
         CHECK(energies(model, state).strain() > 0.0); // forces were recomputed
