@@ -83,14 +83,12 @@ void slave_pass(const Model& model, State& state) {
         const SlaveMeasures m = measures(model, s, q, ds);
 
         // Plane-stress resultants N, Q, M = dW/d(eps, gam, kap); eps12 counts twice in eps:eps.
-        const double tr_e = m.eps[0] + m.eps[1], tr_k = m.kap[0] + m.kap[1];
-        const double n11 = cm * ((1 - nu) * m.eps[0] + nu * tr_e);
-        const double n22 = cm * ((1 - nu) * m.eps[1] + nu * tr_e);
-        const double n12 = cm * (1 - nu) * m.eps[2];
+        double n[3], bending[3];
+        plane_stress_resultant(cm, nu, m.eps, n);
+        plane_stress_resultant(cb, nu, m.kap, bending);
+        const double n11 = n[0], n22 = n[1], n12 = n[2];
+        const double m11 = bending[0], m22 = bending[1], m12 = bending[2];
         const double q1 = cs * m.gam[0], q2 = cs * m.gam[1];
-        const double m11 = cb * ((1 - nu) * m.kap[0] + nu * tr_k);
-        const double m22 = cb * ((1 - nu) * m.kap[1] + nu * tr_k);
-        const double m12 = cb * (1 - nu) * m.kap[2];
 
         const double area = model.slave_area[s];
         double* energy = &state.slave_energy[3 * s];

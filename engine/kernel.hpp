@@ -13,6 +13,16 @@ struct SlaveMeasures {
 };
 SlaveMeasures slave_measures(const Model& model, const State& state, int slave);
 
+// Plane-stress resultant C [(1 - nu) e + nu tr(e) I] of a symmetric (11, 22, 12) measure:
+// N from eps with C = membrane_stiffness, M from kap with C = bending_stiffness.
+inline void plane_stress_resultant(double stiffness, double poisson, const double e[3],
+                                   double out[3]) {
+    const double trace = e[0] + e[1];
+    out[0] = stiffness * ((1 - poisson) * e[0] + poisson * trace);
+    out[1] = stiffness * ((1 - poisson) * e[1] + poisson * trace);
+    out[2] = stiffness * (1 - poisson) * e[2];
+}
+
 // For every slave: energies into state.slave_energy and a_s dW/d(g1, g2, h1, h2) plus the
 // slave-director term into state.slave_work.
 void slave_pass(const Model& model, State& state);

@@ -265,6 +265,14 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
     std::vector<int> fill(m.gather_offset.begin(), m.gather_offset.end() - 1);
     for (int e = 0; e < entries; ++e)
         m.gather_entry[fill[m.stencil_master[e]]++] = e;
+
+    for (int f = 0; f < g.faces(); ++f) {
+        const int first = g.face_offset[f];
+        for (int c = first + 1; c + 1 < g.face_offset[f + 1]; ++c)
+            m.surface_triangles.insert(
+                m.surface_triangles.end(),
+                {g.face_vertex[first], g.face_vertex[c], g.face_vertex[c + 1]});
+    }
     return m;
 }
 

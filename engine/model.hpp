@@ -65,6 +65,9 @@ struct Model {
     std::vector<int> gather_entry;  // stencil entry index
     std::vector<int> entry_slave;   // slave of each stencil entry
 
+    // Faces of the reference surface split into triangles (3 masters each), for output.
+    std::vector<int> surface_triangles;
+
     double total_area() const;
     double total_mass() const;
 };
