@@ -1,0 +1,93 @@
+// Draws what the engine exposes (a const Model and State) into an off-screen framebuffer and
+// reads it back. Never changes the engine's data.
+#pragma once
+
+#include "image.hpp"
+#include "offscreen_context.hpp"
+
+#include "engine/diagnostics.hpp"
+#include "engine/fields.hpp"
+#include "engine/model.hpp"
+#include "engine/state.hpp"
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hmps::render {
+
+struct Color {
+    float r = 0, g = 0, b = 0; // 0..1
+};
+
+enum class Projection { perspective, orthographic };
+
+struct Camera {
+    // Orbit about the target (degrees; elevation from the x-y plane, azimuth from +x about +z).
+    double azimuth = -60.0, elevation = 30.0;
+    double distance = 0.0;            // m; 0 = fit the shell's bounding box in view
+    bool auto_target = true;          // target = centre of the reference bounding box
+    double target[3] = {0, 0, 0};     // m, used when !auto_target
+    bool look_at = false;             // use position/target/up instead of the orbit
+    double position[3] = {0, 0, 10};  // m
+    double up[3] = {0, 0, 1};
+    double field_of_view = 35.0;      // degrees, vertical (perspective)
+    Projection projection = Projection::perspective;
+};
+
+struct DrawOptions {
+    bool surface = true;   // smooth-shaded, two-sided mid-surface
+    bool masters = false;  // masters as shaded spheres (point sprites)
+    bool slaves = false;   // slaves as small points at bond midpoints
+    bool directors = true; // line from each master along its director
+    bool ground = true;    // ground grid below the shell
+    bool markers = true;   // clamped/pinned masters and probes marked
+    bool colour_bar = true;
+    bool overlay = true;   // Dear ImGui panel (needs a FrameInfo)
+    std::optional<Field> colour_field; // none: plain surface colour
+    bool automatic_range = true;       // else [range_min, range_max]; a fixed range does not flicker
+    double range_min = 0.0, range_max = 1.0;
+    double director_length = 0.0;      // m; 0 = half the spacing
+    double master_radius = 0.0;        // m; 0 = a fifth of the spacing
+    Color background{1.0f, 1.0f, 1.0f};
+    Color surface_colour{0.70f, 0.75f, 0.85f};
+    int samples = 4;                   // multisampling (1 = off)
+};
+
+// What the overlay shows; spans stay valid during draw().
+struct FrameInfo {
+    std::string scene;
+    double time = 0.0; // s
+    long long step = 0;
+    Energies energies;
+    double energy_error = 0.0; // relative
+    double steps_per_second = 0.0;
+    std::vector<int> probe_masters;            // marked in the image
+    std::vector<float> probe_history_time;     // for the live plot
+    std::vector<float> probe_history_uz;       // first probe's vertical displacement
+    std::vector<float> energy_error_history;   // relative energy error at the same times
+};
+
+class Renderer {
+  public:
+    // Needs a current context; compiles shaders and creates the framebuffers.
+    Renderer(OffscreenContext& context, int width, int height);
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+
+    void resize(int width, int height); // 16..8192 per side; throws RenderError
+    int width() const;
+    int height() const;
+
+    // Draws and reads back one frame (top row first).
+    Image draw(const Model& model, const State& state, const DrawOptions& options,
+               const Camera& camera, const FrameInfo* overlay);
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+} // namespace hmps::render
