@@ -25,7 +25,7 @@ void step(const Model& model, State& state, double dt) {
             director::drift_small(model, state, i, dt);
         } else {
             director::kick_finite(model, state, i, half);
-            director::drift_finite(model, state, i, dt);
+            director::drift_finite(state, i, dt);
         }
     }
     kernel::slave_pass(model, state);
