@@ -11,6 +11,7 @@ namespace hmps {
 // Sums run serially in index order: diagnostics are identical for any thread count.
 Energies energies(const Model& model, const State& state) {
     Energies e;
+    e.external_work = state.external_work;
     for (int i = 0; i < model.masters; ++i) {
         e.kinetic_translational +=
             0.5 * model.mass[i] * vec3::dot(&state.velocity[3 * i], &state.velocity[3 * i]);

@@ -8,9 +8,12 @@ namespace hmps {
 struct Energies {
     double kinetic_translational = 0, kinetic_rotational = 0;
     double membrane = 0, shear = 0, bending = 0;
+    double external_work = 0; // done by the loads since t = 0
     double kinetic() const { return kinetic_translational + kinetic_rotational; }
     double strain() const { return membrane + shear + bending; }
     double total() const { return kinetic() + strain(); }
+    // Conserved with or without loads: total() - external_work.
+    double balance() const { return total() - external_work; }
 };
 Energies energies(const Model& model, const State& state);
 

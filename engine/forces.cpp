@@ -1,12 +1,14 @@
 #include "forces.hpp"
 
 #include "kernel.hpp"
+#include "loads.hpp"
 
 namespace hmps {
 
 void compute_forces(const Model& model, State& state) {
     kernel::slave_pass(model, state);
     kernel::gather_pass(model, state, 0.0);
+    if (!model.loads.empty()) apply_loads(model, state, 0.0);
 }
 
 void slave_membrane_strain(const Model& model, const State& state, int slave, double out[9]) {

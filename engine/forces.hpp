@@ -5,7 +5,8 @@
 
 namespace hmps {
 
-// Fills state.force, state.director_force and state.slave_energy from positions and directors.
+// Fills state.force (internal plus any loads at state.time), state.director_force and
+// state.slave_energy from positions and directors.
 void compute_forces(const Model& model, State& state);
 
 // Membrane strain of one slave as a 3x3 tensor in reference-space coordinates,

@@ -2,6 +2,7 @@
 
 #include "director.hpp"
 #include "kernel.hpp"
+#include "loads.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -29,9 +30,15 @@ void step(const Model& model, State& state, double dt) {
         }
     }
     kernel::slave_pass(model, state);
-    kernel::gather_pass(model, state, half);
     state.time += dt;
     ++state.step;
+    if (model.loads.empty()) {
+        kernel::gather_pass(model, state, half); // the bare kernel: gather and kick fused
+        return;
+    }
+    kernel::gather_pass(model, state, 0.0);
+    apply_loads(model, state, dt); // at t + dt, with the half-step velocities for the work
+    kernel::kick_pass(model, state, half);
 }
 
 } // namespace hmps

@@ -60,6 +60,17 @@ inline SlaveMeasures measures(const Model& model, int s, const SlaveGradients& q
     return m;
 }
 
+// v += dt f / m and the director kick of either model.
+inline void kick_master(const Model& model, State& state, int i, double dt, bool small) {
+    const double a = dt * model.inverse_mass[i];
+    for (int c = 0; c < 3; ++c)
+        state.velocity[3 * i + c] += a * state.force[3 * i + c];
+    if (small)
+        director::kick_small(model, state, i, dt);
+    else
+        director::kick_finite(model, state, i, dt);
+}
+
 } // namespace
 
 SlaveMeasures slave_measures(const Model& model, const State& state, int slave) {
@@ -134,16 +145,15 @@ void gather_pass(const Model& model, State& state, double kick_dt) {
             state.force[3 * i + c] = f[c];
             state.director_force[3 * i + c] = g[c];
         }
-        if (kick_dt > 0.0) {
-            const double a = kick_dt * model.inverse_mass[i];
-            for (int c = 0; c < 3; ++c)
-                state.velocity[3 * i + c] += a * f[c];
-            if (small)
-                director::kick_small(model, state, i, kick_dt);
-            else
-                director::kick_finite(model, state, i, kick_dt);
-        }
+        if (kick_dt > 0.0) kick_master(model, state, i, kick_dt, small);
     }
+}
+
+void kick_pass(const Model& model, State& state, double dt) {
+    const bool small = model.rotations == Rotations::small;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < model.masters; ++i)
+        kick_master(model, state, i, dt, small);
 }
 
 } // namespace hmps::kernel

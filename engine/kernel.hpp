@@ -31,4 +31,7 @@ void slave_pass(const Model& model, State& state);
 // kick_dt > 0, kicks the velocities by kick_dt (the second half kick of a step).
 void gather_pass(const Model& model, State& state, double kick_dt);
 
+// Kicks every master's velocities by dt with the forces in the state.
+void kick_pass(const Model& model, State& state, double dt);
+
 } // namespace hmps::kernel

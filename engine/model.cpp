@@ -273,6 +273,8 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
                 m.surface_triangles.end(),
                 {g.face_vertex[first], g.face_vertex[c], g.face_vertex[c + 1]});
     }
+    for (const LoadSpec& spec : s.loads)
+        m.loads.push_back(make_load(m, spec));
     return m;
 }
 

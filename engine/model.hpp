@@ -3,6 +3,7 @@
 #pragma once
 
 #include "geometry.hpp"
+#include "loads.hpp"
 
 #include <vector>
 
@@ -25,6 +26,7 @@ struct ModelSettings {
     bool rotary_inertia_scaling = false;
     double small_rotation_bound = 0.3; // rad: largest |theta| the small model accepts
     std::vector<Support> support;      // per master; empty means all free
+    std::vector<LoadSpec> loads;
 };
 
 struct Model {
@@ -65,7 +67,10 @@ struct Model {
     std::vector<int> gather_entry;  // stencil entry index
     std::vector<int> entry_slave;   // slave of each stencil entry
 
-    // Faces of the reference surface split into triangles (3 masters each), for output.
+    std::vector<Load> loads; // empty: the step runs the bare kernel
+
+    // Faces of the reference surface split into triangles (3 masters each), for output
+    // and follower pressure.
     std::vector<int> surface_triangles;
 
     double total_area() const;

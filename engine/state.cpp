@@ -20,6 +20,7 @@ State make_rest_state(const Model& model) {
         state.angular_velocity.assign(3 * n, 0.0);
     }
     state.force.assign(3 * n, 0.0);
+    if (!model.loads.empty()) state.external_force.assign(3 * n, 0.0);
     state.director_force.assign(3 * n, 0.0);
     state.slave_energy.assign(3 * model.slaves, 0.0);
     state.slave_work.assign(15 * model.slaves, 0.0);

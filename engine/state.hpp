@@ -17,7 +17,9 @@ struct State {
     std::vector<double> theta,
         theta_rate; // 2 per master, small model only (reference tangent frame)
 
-    std::vector<double> force;          // 3 per master: -dU/dr
+    std::vector<double> force;          // 3 per master: -dU/dr plus external loads
+    std::vector<double> external_force; // 3 per master, only with loads
+    double external_work = 0.0;         // J done by the loads since t = 0
     std::vector<double> director_force; // 3 per master: -dU/dd
     std::vector<double> slave_energy;   // 3 per slave: membrane, shear, bending (J)
     std::vector<double> slave_work;     // 15 per slave: dU/d(g1, g2, h1, h2) and director term

@@ -1,0 +1,58 @@
+// External loads, each with a time ramp. A model without loads never calls into this file:
+// the step runs the bare kernel.
+#pragma once
+
+#include <vector>
+
+namespace hmps {
+
+struct Model;
+struct State;
+
+// Load factor 0 before start, rising linearly to 1 over duration (0 = a step), then 1.
+struct Ramp {
+    double start = 0.0, duration = 0.0; // s
+    double factor(double time) const {
+        if (time < start) return 0.0;
+        if (duration <= 0.0 || time >= start + duration) return 1.0;
+        return (time - start) / duration;
+    }
+};
+
+enum class LoadKind {
+    gravity,  // vector = acceleration (m/s^2) on every master's mass
+    surface,  // vector = force per reference area (N/m^2), fixed direction, on every master
+    pressure, // pressure (Pa) along the current normal (a follower load) on every face
+    point,    // vector = force (N) shared equally by the listed masters
+    line,     // vector = force per reference length (N/m) along the listed masters
+};
+
+struct LoadSpec {
+    LoadKind kind = LoadKind::gravity;
+    double vector[3] = {0, 0, 0};
+    double pressure = 0.0;    // Pa, pressure loads only
+    std::vector<int> masters; // point and line loads: where (a line is ordered along itself)
+    Ramp ramp;
+};
+
+// A load with its per-master weights precomputed when the model is built.
+struct Load {
+    LoadKind kind = LoadKind::gravity;
+    double vector[3] = {0, 0, 0};
+    double pressure = 0.0;
+    std::vector<int> masters; // empty: every master (gravity, surface) or every face (pressure)
+    std::vector<double>
+        weights; // per listed master: share of the vector (point: 1/n; line: tributary length)
+    Ramp ramp;
+};
+
+// Validates a spec against the model's masters and precomputes its weights.
+// Throws std::invalid_argument naming what is wrong.
+Load make_load(const Model& model, const LoadSpec& spec);
+
+// Recomputes state.external_force at state.time and adds it to state.force. With work_dt > 0
+// (inside a step, velocities at the half step) it first adds the trapezoidal work
+// dt/2 (f_old + f_new) . v to state.external_work.
+void apply_loads(const Model& model, State& state, double work_dt);
+
+} // namespace hmps

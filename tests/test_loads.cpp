@@ -1,0 +1,157 @@
+// External loads: resultants, follower pressure, ramps, and their work in the energy balance.
+#include "physics_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+
+using namespace hmps;
+using namespace hmps::test;
+
+namespace {
+
+Model loaded_plate(const std::vector<LoadSpec>& loads, bool clamp = false, double size = 1.0) {
+    const ShellGeometry g = make_rectangle({size, size, 0.125});
+    ModelSettings settings;
+    settings.thickness = 0.1;
+    settings.material = {1.0e6, 0.3, 1000.0};
+    settings.loads = loads;
+    if (clamp) {
+        settings.support.assign(g.masters(), Support::free);
+        for (int i : select_edge(g, Edge::x_min))
+            settings.support[i] = Support::clamp;
+    }
+    return build_model(g, settings);
+}
+
+Eigen::Vector3d resultant(const State& state) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < state.external_force.size(); i += 3)
+        sum += Eigen::Vector3d(&state.external_force[i]);
+    return sum;
+}
+
+LoadSpec spec(LoadKind kind, double x = 0, double y = 0, double z = 0) {
+    LoadSpec load;
+    load.kind = kind;
+    load.vector[0] = x, load.vector[1] = y, load.vector[2] = z;
+    return load;
+}
+
+} // namespace
+
+TEST_CASE("a ramp rises linearly from its start over its duration", "[loads]") {
+    const Ramp ramp{1.0, 2.0};
+    CHECK(ramp.factor(0.5) == 0.0);
+    CHECK(ramp.factor(2.0) == Approx(0.5));
+    CHECK(ramp.factor(3.5) == 1.0);
+    CHECK(Ramp{0.0, 0.0}.factor(0.0) == 1.0);
+}
+
+TEST_CASE("load resultants equal the applied totals", "[loads]") {
+    const ShellGeometry g = make_rectangle({1.0, 1.0, 0.125});
+    LoadSpec surface = spec(LoadKind::surface, 0, 0, -90.0);
+    LoadSpec point = spec(LoadKind::point, 1.0, 2.0, 3.0);
+    point.masters = {5, 6};
+    LoadSpec line = spec(LoadKind::line, 0, 0, 4.0);
+    line.masters = select_edge(g, Edge::x_max);
+    LoadSpec pressure = spec(LoadKind::pressure);
+    pressure.pressure = 10.0;
+    for (const auto& [spec, expected] :
+         std::vector<std::pair<LoadSpec, Eigen::Vector3d>>{{surface, {0, 0, -90.0}},
+                                                           {point, {1, 2, 3}},
+                                                           {line, {0, 0, 4.0}},
+                                                           {pressure, {0, 0, 10.0}}}) {
+        const Model model = loaded_plate({spec});
+        const State state = make_rest_state(model);
+        CHECK((resultant(state) - expected).norm() < 1e-12 * expected.norm());
+    }
+    LoadSpec gravity = spec(LoadKind::gravity, 0, 0, -9.81);
+    const Model model = loaded_plate({gravity});
+    CHECK(resultant(make_rest_state(model)).z() == Approx(-9.81 * model.total_mass()));
+}
+
+TEST_CASE("pressure follows the current normal", "[loads]") {
+    LoadSpec pressure = spec(LoadKind::pressure);
+    pressure.pressure = 10.0;
+    const Model model = loaded_plate({pressure});
+    State state = make_rest_state(model);
+    const double axis[3] = {1, 0, 0}, center[3] = {0.5, 0.5, 0};
+    set_rigid_rotation(model, state, axis, M_PI / 2, center); // normal +z -> -y
+    const Eigen::Vector3d f = resultant(state);
+    CHECK(f.y() == Approx(-10.0));
+    CHECK(std::fabs(f.z()) < 1e-12);
+}
+
+TEST_CASE("gravity accelerates a free plate rigidly and its work is the kinetic energy",
+          "[loads]") {
+    const Model model = loaded_plate({spec(LoadKind::gravity, 0, 0, -9.81)});
+    State state = make_rest_state(model);
+    const double dt = 0.5 * stable_time_step(model);
+    const int steps = 400;
+    for (int n = 0; n < steps; ++n)
+        step(model, state, dt);
+    const double t = steps * dt;
+    for (int i = 0; i < model.masters; ++i)
+        CHECK(state.position[3 * i + 2] == Approx(-0.5 * 9.81 * t * t).epsilon(1e-10));
+    const Energies e = energies(model, state);
+    CHECK(e.strain() < 1e-12 * e.kinetic());
+    CHECK(state.external_work == Approx(e.kinetic()).epsilon(1e-10));
+}
+
+TEST_CASE("total energy minus external work is conserved under a ramped load",
+          "[loads][conservation]") {
+    LoadSpec tip = spec(LoadKind::line, 0, 0, -50.0);
+    tip.masters = select_edge(make_rectangle({1.0, 1.0, 0.125}), Edge::x_max);
+    tip.ramp = {0.0, 0.05};
+    const Model model = loaded_plate({tip}, true);
+    const auto balance_error = [&](double safety) {
+        State state = make_rest_state(model);
+        const double dt = safety * stable_time_step(model);
+        double worst = 0, largest_work = 0;
+        for (int n = 0; n < static_cast<int>(0.2 / dt); ++n) {
+            step(model, state, dt);
+            worst =
+                std::max(worst, std::fabs(energies(model, state).total() - state.external_work));
+            largest_work = std::max(largest_work, std::fabs(state.external_work));
+        }
+        REQUIRE(largest_work > 0);
+        return worst / largest_work;
+    };
+    const double coarse = balance_error(0.5), fine = balance_error(0.25);
+    CHECK(coarse < 1e-3);
+    CHECK(coarse / fine == Approx(4.0).epsilon(0.25)); // second order in dt
+}
+
+TEST_CASE("a model with a zero load steps bit-identically to the bare kernel", "[loads]") {
+    const Model bare = loaded_plate({}, true);
+    const Model zero = loaded_plate({spec(LoadKind::gravity, 0, 0, 0)}, true);
+    REQUIRE(bare.loads.empty());
+    State a = make_rest_state(bare), b = make_rest_state(zero);
+    set_cantilever_mode(bare, a, 0, 1, 0.1);
+    set_cantilever_mode(zero, b, 0, 1, 0.1);
+    const double dt = 0.9 * stable_time_step(bare);
+    for (int n = 0; n < 200; ++n) {
+        step(bare, a, dt);
+        step(zero, b, dt);
+    }
+    CHECK(std::memcmp(a.position.data(), b.position.data(), a.position.size() * sizeof(double)) ==
+          0);
+    CHECK(std::memcmp(a.velocity.data(), b.velocity.data(), a.velocity.size() * sizeof(double)) ==
+          0);
+    CHECK(b.external_work == 0.0);
+}
+
+TEST_CASE("invalid loads are rejected", "[loads]") {
+    LoadSpec point = spec(LoadKind::point, 0, 0, 1);
+    CHECK_THROWS_AS(loaded_plate({point}), std::invalid_argument); // selects no master
+    point.masters = {100000};
+    CHECK_THROWS_AS(loaded_plate({point}), std::invalid_argument);
+    LoadSpec line = spec(LoadKind::line, 0, 0, 1);
+    line.masters = {3};
+    CHECK_THROWS_AS(loaded_plate({line}), std::invalid_argument);
+    LoadSpec ramped = spec(LoadKind::gravity, 0, 0, 1);
+    ramped.ramp = {-1.0, 0.0};
+    CHECK_THROWS_AS(loaded_plate({ramped}), std::invalid_argument);
+}
