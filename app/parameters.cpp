@@ -28,6 +28,14 @@ constexpr std::string_view initial_choices[] = {"rest", "cantilever_mode", "unif
                                                 "random"};
 constexpr std::string_view support_choices[] = {"clamp", "pin", "free"};
 constexpr std::string_view edge_choices[] = {"x-", "x+", "y-", "y+"};
+constexpr std::string_view field_choices[] = {"none",
+                                              "displacement",
+                                              "vertical_displacement",
+                                              "membrane_energy_density",
+                                              "bending_energy_density",
+                                              "von_mises",
+                                              "director_angle"};
+constexpr std::string_view projection_choices[] = {"perspective", "orthographic"};
 
 const KeySpec scene_keys[] = {
     {.path = "scene.name",
@@ -195,6 +203,177 @@ const KeySpec scene_keys[] = {
      .min = at_least(0),
      .only_for = "random",
      .description = "Director angular velocity amplitude."},
+    {.path = "render.width",
+     .kind = ValueKind::integer,
+     .unit = "px",
+     .presence = Presence::defaulted,
+     .default_value = "1280",
+     .min = at_least(16),
+     .max = at_most(8192),
+     .description = "Frame width (`--size WxH` replaces width and height for one run; an `.mp4` "
+                    "needs an even width and height)."},
+    {.path = "render.height",
+     .kind = ValueKind::integer,
+     .unit = "px",
+     .presence = Presence::defaulted,
+     .default_value = "720",
+     .min = at_least(16),
+     .max = at_most(8192),
+     .description = "Frame height."},
+    {.path = "render.fps",
+     .unit = "1/s",
+     .presence = Presence::defaulted,
+     .default_value = "30.0",
+     .min = above(0),
+     .max = at_most(1000),
+     .description = "Frames per second of movie time (`--fps`)."},
+    {.path = "render.time_scale",
+     .unit = "-",
+     .presence = Presence::defaulted,
+     .default_value = "1.0",
+     .min = above(0),
+     .description = "Simulated seconds per second of movie time (`--time-scale`): frames are "
+                    "taken every time_scale / fps simulated seconds, from t = 0 to the end time."},
+    {.path = "render.background",
+     .kind = ValueKind::vec3,
+     .unit = "-",
+     .presence = Presence::defaulted,
+     .default_value = "[1.0, 1.0, 1.0]",
+     .min = at_least(0),
+     .max = at_most(1),
+     .description = "Background colour `[r, g, b]`."},
+    {.path = "render.surface",
+     .kind = ValueKind::boolean,
+     .presence = Presence::defaulted,
+     .default_value = "true",
+     .description = "Draw the shaded mid-surface."},
+    {.path = "render.masters",
+     .kind = ValueKind::boolean,
+     .presence = Presence::defaulted,
+     .default_value = "false",
+     .description = "Draw the masters as spheres."},
+    {.path = "render.slaves",
+     .kind = ValueKind::boolean,
+     .presence = Presence::defaulted,
+     .default_value = "false",
+     .description = "Draw the slaves (bond midpoints) as points."},
+    {.path = "render.directors",
+     .kind = ValueKind::boolean,
+     .presence = Presence::defaulted,
+     .default_value = "true",
+     .description = "Draw each master's director as a line."},
+    {.path = "render.ground",
+     .kind = ValueKind::boolean,
+     .presence = Presence::defaulted,
+     .default_value = "true",
+     .description = "Draw a ground grid below the shell."},
+    {.path = "render.markers",
+     .kind = ValueKind::boolean,
+     .presence = Presence::defaulted,
+     .default_value = "true",
+     .description = "Mark clamped and pinned masters and the probes."},
+    {.path = "render.colour_bar",
+     .kind = ValueKind::boolean,
+     .presence = Presence::defaulted,
+     .default_value = "true",
+     .description = "Draw the colour bar of `render.field` (none without a field)."},
+    {.path = "render.overlay",
+     .kind = ValueKind::boolean,
+     .presence = Presence::defaulted,
+     .default_value = "true",
+     .description = "Draw the text panel: scene, time, step, energies, energy error and a plot "
+                    "of the first probe."},
+    {.path = "render.field",
+     .kind = ValueKind::choice,
+     .presence = Presence::defaulted,
+     .default_value = "\"vertical_displacement\"",
+     .choices = field_choices,
+     .description = "Per-master quantity that colours the surface (`none`: plain colour): "
+                    "|r - X| (m), r_z - X_z (m), membrane or bending energy per reference area "
+                    "(J/m^2), von Mises stress of N/h (Pa), angle between d and D (rad)."},
+    {.path = "render.range",
+     .kind = ValueKind::range,
+     .presence = Presence::defaulted,
+     .default_value = "\"auto\"",
+     .description = "Colour-map range in the field's unit: `\"auto\"` follows each frame's "
+                    "extremes, `[min, max]` is fixed (a movie then does not flicker)."},
+    {.path = "render.director_length",
+     .unit = "m",
+     .presence = Presence::defaulted,
+     .default_value = "0.0",
+     .min = at_least(0),
+     .description = "Drawn length of the directors; 0 = half the spacing."},
+    {.path = "render.samples",
+     .kind = ValueKind::integer,
+     .unit = "-",
+     .presence = Presence::defaulted,
+     .default_value = "4",
+     .min = at_least(1),
+     .max = at_most(16),
+     .description = "Multisampling per pixel (1 = off): smoother edges, slower frames."},
+    {.path = "render.png_compression",
+     .kind = ValueKind::integer,
+     .unit = "-",
+     .presence = Presence::defaulted,
+     .default_value = "1",
+     .min = at_least(0),
+     .max = at_most(9),
+     .description = "zlib level of PNG frames and snapshots: 1 is several times faster than 9 "
+                    "for files about a third larger."},
+    {.path = "camera.azimuth",
+     .unit = "deg",
+     .presence = Presence::defaulted,
+     .default_value = "-60.0",
+     .description = "Orbit camera: direction from the target to the eye, measured from +x about "
+                    "+z."},
+    {.path = "camera.elevation",
+     .unit = "deg",
+     .presence = Presence::defaulted,
+     .default_value = "30.0",
+     .min = at_least(-90),
+     .max = at_most(90),
+     .description = "Orbit camera: angle of the eye above the x-y plane."},
+    {.path = "camera.distance",
+     .unit = "m",
+     .presence = Presence::defaulted,
+     .default_value = "0.0",
+     .min = at_least(0),
+     .description = "Orbit camera: distance from the target; 0 = fit the shell in view."},
+    {.path = "camera.target",
+     .kind = ValueKind::vec3,
+     .unit = "m",
+     .presence = Presence::derived,
+     .default_value = "centre of the reference bounding box",
+     .description = "Point the camera looks at."},
+    {.path = "camera.position",
+     .kind = ValueKind::vec3,
+     .unit = "m",
+     .presence = Presence::derived,
+     .default_value = "from the orbit",
+     .rule = "not at the target",
+     .description = "Eye position; when given, the camera looks from it at the target with "
+                    "`camera.up` and the orbit keys are not used."},
+    {.path = "camera.up",
+     .kind = ValueKind::vec3,
+     .unit = "-",
+     .presence = Presence::defaulted,
+     .default_value = "[0.0, 0.0, 1.0]",
+     .rule = "only with `camera.position`; not parallel to the view direction",
+     .description = "Up direction of the look-at camera."},
+    {.path = "camera.fov",
+     .unit = "deg",
+     .presence = Presence::defaulted,
+     .default_value = "35.0",
+     .min = at_least(1),
+     .max = at_most(170),
+     .description = "Vertical field of view of the perspective projection."},
+    {.path = "camera.projection",
+     .kind = ValueKind::choice,
+     .presence = Presence::defaulted,
+     .default_value = "\"perspective\"",
+     .choices = projection_choices,
+     .description = "`perspective`, or `orthographic`: parallel projection, no "
+                    "foreshortening."},
 };
 
 const KeySpec constraint_keys[] = {
@@ -322,6 +501,8 @@ std::string kind_name(ValueKind kind) {
         return "[x, y, z]";
     case ValueKind::table:
         return "table";
+    case ValueKind::range:
+        return "\"auto\" or [min, max]";
     }
     return "";
 }
@@ -378,6 +559,14 @@ std::string closest_key(const KeyTable& table, std::string_view typed) {
     return best;
 }
 
+bool within_limits(const KeySpec& spec, double value) {
+    const bool below_min =
+        spec.min && (spec.min->inclusive ? value < spec.min->value : value <= spec.min->value);
+    const bool above_max =
+        spec.max && (spec.max->inclusive ? value > spec.max->value : value >= spec.max->value);
+    return !below_min && !above_max;
+}
+
 std::string allowed_values(const KeySpec& spec) {
     std::string text;
     const auto append = [&](const std::string& part) {
@@ -397,6 +586,9 @@ std::string allowed_values(const KeySpec& spec) {
         break;
     case ValueKind::table:
         append("a table");
+        break;
+    case ValueKind::range:
+        append("\"auto\", or [min, max] with min < max");
         break;
     default:
         append(interval_text(spec));

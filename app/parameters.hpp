@@ -10,7 +10,8 @@
 
 namespace hmps {
 
-enum class ValueKind { number, integer, boolean, string, choice, vec2, vec3, table };
+// range: the string "auto" or an array [min, max] with min < max.
+enum class ValueKind { number, integer, boolean, string, choice, vec2, vec3, table, range };
 
 // One end of an allowed interval.
 struct Limit {
@@ -61,6 +62,9 @@ bool is_key_prefix(const KeyTable& table, std::string_view prefix);
 
 // The known key or table name closest to a mistyped one, or empty when nothing is close.
 std::string closest_key(const KeyTable& table, std::string_view typed);
+
+// Whether a number (or one vector component) lies within the key's min and max.
+bool within_limits(const KeySpec& spec, double value);
 
 // What a key accepts, for error messages and the documentation: "0 < x <= 1".
 std::string allowed_values(const KeySpec& spec);

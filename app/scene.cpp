@@ -185,6 +185,27 @@ class TableReader {
         return optional_vector<N>(path, only_for).value();
     }
 
+    // A range key: nullopt for "auto", else [min, max] with min < max.
+    std::optional<std::array<double, 2>> range(std::string_view path) {
+        const KeySpec& spec = key_spec(keys_, path);
+        const toml::node& node = value_node(spec);
+        if (const auto text = node.value<std::string>()) {
+            if (*text == "auto") return std::nullopt;
+            locator_.fail(shown(path), node.source(), "unknown value \"" + *text + "\"",
+                          allowed_values(spec));
+        }
+        const toml::array* array = node.as_array();
+        if (!array || array->size() != 2) type_error(spec, node, shown(path));
+        const std::array<double, 2> bounds{checked_number(spec, *array->get(0), shown(path)),
+                                           checked_number(spec, *array->get(1), shown(path))};
+        if (!(bounds[0] < bounds[1]))
+            locator_.fail(shown(path), node.source(),
+                          "[" + format_number(bounds[0]) + ", " + format_number(bounds[1]) +
+                              "] is empty: min must be below max",
+                          allowed_values(spec));
+        return bounds;
+    }
+
   private:
     // For keys read as always present: the key's node or its registry default.
     const toml::node& value_node(const KeySpec& spec) {
@@ -254,6 +275,9 @@ class TableReader {
         case ValueKind::table:
             expected = "a table";
             break;
+        case ValueKind::range:
+            expected = "\"auto\" or an array of 2 numbers [min, max]";
+            break;
         }
         std::string got = node_type_name(node);
         if (const toml::array* array = node.as_array())
@@ -281,11 +305,7 @@ class TableReader {
 
     void check_range(const KeySpec& spec, double value, const toml::node& node,
                      const std::string& shown_path) const {
-        const bool below_min =
-            spec.min && (spec.min->inclusive ? value < spec.min->value : value <= spec.min->value);
-        const bool above_max =
-            spec.max && (spec.max->inclusive ? value > spec.max->value : value >= spec.max->value);
-        if (below_min || above_max)
+        if (!within_limits(spec, value))
             locator_.fail(shown_path, node.source(), format_number(value) + " is out of range",
                           with_unit(spec, allowed_values(spec)));
     }
@@ -394,6 +414,18 @@ Edge edge_of(std::size_t choice) {
     return edges[choice];
 }
 
+// render.field's choices in registry order: "none", then one per engine field.
+std::optional<Field> field_of(std::size_t choice) {
+    constexpr Field fields[] = {Field::displacement,
+                                Field::vertical_displacement,
+                                Field::membrane_energy_density,
+                                Field::bending_energy_density,
+                                Field::von_mises,
+                                Field::director_angle};
+    if (choice == 0) return std::nullopt;
+    return fields[choice - 1];
+}
+
 class SceneReader {
   public:
     SceneReader(const Locator& locator, const toml::table& root)
@@ -411,6 +443,8 @@ class SceneReader {
         read_constraints(scene);
         read_initial(scene);
         read_probes(scene);
+        read_render(scene.render);
+        read_camera(scene, scene.render.camera);
         return scene;
     }
 
@@ -581,6 +615,77 @@ class SceneReader {
             probe.at[1] = at[1];
             scene.probes.push_back(probe);
         }
+    }
+
+    void read_render(RenderSettings& settings) {
+        settings.width = static_cast<int>(keys_.integer("render.width"));
+        settings.height = static_cast<int>(keys_.integer("render.height"));
+        settings.fps = keys_.number("render.fps");
+        settings.time_scale = keys_.number("render.time_scale");
+        settings.png_compression = static_cast<int>(keys_.integer("render.png_compression"));
+        render::DrawOptions& draw = settings.draw;
+        const auto background = keys_.vector<3>("render.background");
+        draw.background = {static_cast<float>(background[0]), static_cast<float>(background[1]),
+                           static_cast<float>(background[2])};
+        draw.surface = keys_.boolean("render.surface");
+        draw.masters = keys_.boolean("render.masters");
+        draw.slaves = keys_.boolean("render.slaves");
+        draw.directors = keys_.boolean("render.directors");
+        draw.ground = keys_.boolean("render.ground");
+        draw.markers = keys_.boolean("render.markers");
+        draw.colour_bar = keys_.boolean("render.colour_bar");
+        draw.overlay = keys_.boolean("render.overlay");
+        draw.colour_field = field_of(keys_.choice("render.field"));
+        const auto range = keys_.range("render.range");
+        draw.automatic_range = !range;
+        if (range) {
+            draw.range_min = (*range)[0];
+            draw.range_max = (*range)[1];
+        }
+        draw.director_length = keys_.number("render.director_length");
+        draw.samples = static_cast<int>(keys_.integer("render.samples"));
+    }
+
+    void read_camera(const Scene& scene, render::Camera& camera) {
+        camera.azimuth = keys_.number("camera.azimuth");
+        camera.elevation = keys_.number("camera.elevation");
+        camera.distance = keys_.number("camera.distance");
+        camera.field_of_view = keys_.number("camera.fov");
+        camera.projection = keys_.choice("camera.projection") == 0
+                                ? render::Projection::perspective
+                                : render::Projection::orthographic;
+        const auto target = keys_.optional_vector<3>("camera.target");
+        camera.auto_target = !target;
+        // Without a target the renderer centres its view near the plate's centre, which stands
+        // in for it in the look-at checks below.
+        const std::array<double, 3> plate_centre{scene.size[0] / 2, scene.size[1] / 2, 0.0};
+        std::ranges::copy(target.value_or(plate_centre), camera.target);
+
+        const auto position = keys_.optional_vector<3>("camera.position");
+        const std::string up_rule = allowed_values(key_spec(scene_key_table(), "camera.up"));
+        if (!position) {
+            if (keys_.has("camera.up"))
+                keys_.fail("camera.up", "is used only with camera.position", up_rule);
+            return;
+        }
+        camera.look_at = true;
+        std::ranges::copy(*position, camera.position);
+        const auto up = keys_.vector<3>("camera.up");
+        std::ranges::copy(up, camera.up);
+        const double view[3] = {camera.target[0] - camera.position[0],
+                                camera.target[1] - camera.position[1],
+                                camera.target[2] - camera.position[2]};
+        const double view_length = std::hypot(view[0], view[1], view[2]);
+        if (view_length == 0.0)
+            keys_.fail("camera.position", "is the target: the camera has no view direction",
+                       allowed_values(key_spec(scene_key_table(), "camera.position")));
+        const double cross[3] = {view[1] * up[2] - view[2] * up[1],
+                                 view[2] * up[0] - view[0] * up[2],
+                                 view[0] * up[1] - view[1] * up[0]};
+        const double up_length = std::hypot(up[0], up[1], up[2]);
+        if (std::hypot(cross[0], cross[1], cross[2]) <= 1e-9 * view_length * up_length)
+            keys_.fail("camera.up",
+                       up_length == 0.0 ? "is zero" : "is parallel to the view direction", up_rule);
     }
 
     const Locator& locator_;

@@ -7,6 +7,8 @@
 #include "engine/initial.hpp"
 #include "engine/model.hpp"
 
+#include "render/renderer.hpp"
+
 #include <optional>
 #include <string>
 #include <variant>
@@ -42,6 +44,16 @@ struct SpinStart {
 using InitialCondition =
     std::variant<RestStart, CantileverModeStart, UniformStart, SpinStart, RandomPerturbation>;
 
+// [render] and [camera]: how frames look and at which simulated times they are taken.
+struct RenderSettings {
+    int width = 1280, height = 720; // px
+    double fps = 30.0;              // frames per second of movie time
+    double time_scale = 1.0;        // simulated seconds per second of movie time
+    int png_compression = 1;        // zlib level, 0..9
+    render::DrawOptions draw;
+    render::Camera camera;
+};
+
 struct Scene {
     std::string file; // the scene file as given
     std::string name;
@@ -64,6 +76,7 @@ struct Scene {
     std::vector<ConstraintSpec> constraints; // in file order: later entries win
     InitialCondition initial;
     std::vector<ProbeSpec> probes;
+    RenderSettings render;
 };
 
 // overrides: "key.path=value" strings from --set, applied before validation. Paths may index

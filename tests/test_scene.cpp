@@ -420,3 +420,129 @@ TEST_CASE("every registry default is a valid value of its key", "[scene][docs]")
         if (spec.presence == Presence::defaulted) CHECK_FALSE(spec.default_value.empty());
     }
 }
+
+TEST_CASE("[render] and [camera] default to a 1280x720, 30 fps movie seen by the orbit camera",
+          "[scene][render]") {
+    const Scene scene = loaded(cantilever);
+    const RenderSettings& render = scene.render;
+    CHECK(render.width == 1280);
+    CHECK(render.height == 720);
+    CHECK(render.fps == 30.0);
+    CHECK(render.time_scale == 1.0);
+    CHECK(render.png_compression == 1);
+    CHECK(render.draw.surface);
+    CHECK_FALSE(render.draw.masters);
+    CHECK(render.draw.colour_field == Field::vertical_displacement);
+    CHECK(render.draw.automatic_range);
+    CHECK(render.draw.background.r == 1.0f);
+    CHECK(render.camera.auto_target);
+    CHECK_FALSE(render.camera.look_at);
+    CHECK(render.camera.projection == render::Projection::perspective);
+}
+
+TEST_CASE("[render] and [camera] keys map onto the renderer's options", "[scene][render]") {
+    const Scene scene = loaded(cantilever + R"(
+[render]
+width = 320
+height = 200
+fps = 12.5
+time_scale = 4
+background = [0.0, 0.5, 1.0]
+masters = true
+directors = false
+overlay = false
+field = "von_mises"
+range = [0.0, 2e3]
+director_length = 0.25
+samples = 1
+png_compression = 6
+
+[camera]
+target = [5.0, 5.0, 1.0]
+position = [20.0, -10.0, 8.0]
+up = [0.0, 0.0, 2.0]
+fov = 50
+projection = "orthographic"
+)");
+    const RenderSettings& render = scene.render;
+    CHECK(render.width == 320);
+    CHECK(render.height == 200);
+    CHECK(render.fps == 12.5);
+    CHECK(render.time_scale == 4.0);
+    CHECK(render.png_compression == 6);
+    CHECK(render.draw.background.g == 0.5f);
+    CHECK(render.draw.masters);
+    CHECK_FALSE(render.draw.directors);
+    CHECK_FALSE(render.draw.overlay);
+    CHECK(render.draw.colour_field == Field::von_mises);
+    CHECK_FALSE(render.draw.automatic_range);
+    CHECK(render.draw.range_min == 0.0);
+    CHECK(render.draw.range_max == 2e3);
+    CHECK(render.draw.director_length == 0.25);
+    CHECK(render.draw.samples == 1);
+    CHECK_FALSE(render.camera.auto_target);
+    CHECK(render.camera.target[2] == 1.0);
+    CHECK(render.camera.look_at);
+    CHECK(render.camera.position[0] == 20.0);
+    CHECK(render.camera.up[2] == 2.0);
+    CHECK(render.camera.field_of_view == 50.0);
+    CHECK(render.camera.projection == render::Projection::orthographic);
+
+    CHECK_FALSE(loaded(cantilever, {"render.field=none"}).render.draw.colour_field);
+    CHECK(loaded(cantilever, {"render.range=auto"}).render.draw.automatic_range);
+}
+
+TEST_CASE("bad [render] and [camera] values are located and say what is allowed",
+          "[scene][render][errors]") {
+    SECTION("an unknown colour field") {
+        const std::string text = cantilever + "\n[render]\nfield = \"rainbow\"\n";
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "\"rainbow\"", "render.field");
+        CHECK_THAT(attempt.message, Contains("von_mises") && Contains("none"));
+    }
+    SECTION("a size out of range") {
+        const std::string text = cantilever + "\n[render]\nwidth = 0\n";
+        const Attempt attempt = input_error(text);
+        CHECK_THAT(attempt.message,
+                   Contains(attempt.path + ":" + position_of(text, "0", "width = ")));
+        CHECK_THAT(attempt.message, Contains("render.width"));
+        CHECK_THAT(attempt.message, Contains("16 <= x <= 8192"));
+    }
+    SECTION("fps <= 0") {
+        const Attempt attempt = input_error(cantilever, {"render.fps=0"});
+        CHECK_THAT(attempt.message, Contains("--set render.fps") && Contains("0 < x"));
+    }
+    SECTION("an empty range") {
+        const std::string text = cantilever + "\n[render]\nrange = [1.0, 1.0]\n";
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "[1.0, 1.0]", "render.range");
+        CHECK_THAT(attempt.message, Contains("min < max"));
+    }
+    SECTION("a range that is neither \"auto\" nor [min, max]") {
+        CHECK_THAT(input_error(cantilever, {"render.range=automatic"}).message,
+                   Contains("\"automatic\"") && Contains("\"auto\""));
+        CHECK_THAT(input_error(cantilever, {"render.range=[0, 1, 2]"}).message,
+                   Contains("[min, max]"));
+    }
+    SECTION("a background colour component above 1") {
+        CHECK_THAT(input_error(cantilever, {"render.background=[1, 2, 0]"}).message,
+                   Contains("render.background") && Contains("each 0 <= x <= 1"));
+    }
+    SECTION("camera.up without camera.position") {
+        CHECK_THAT(input_error(cantilever, {"camera.up=[0, 1, 0]"}).message,
+                   Contains("camera.up") && Contains("only with camera.position"));
+    }
+    SECTION("a camera position at its target") {
+        CHECK_THAT(input_error(cantilever, {"camera.position=[5, 5, 0]"}).message,
+                   Contains("camera.position") && Contains("is the target"));
+    }
+    SECTION("an up direction along the view") {
+        CHECK_THAT(input_error(cantilever, {"camera.position=[5, 5, 10]"}).message,
+                   Contains("camera.up") && Contains("parallel"));
+    }
+    SECTION("a field of view out of range and an unknown projection") {
+        CHECK_THAT(input_error(cantilever, {"camera.fov=180"}).message, Contains("1 <= x <= 170"));
+        CHECK_THAT(input_error(cantilever, {"camera.projection=fisheye"}).message,
+                   Contains("\"perspective\", \"orthographic\""));
+    }
+}
