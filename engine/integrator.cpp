@@ -3,42 +3,56 @@
 #include "director.hpp"
 #include "kernel.hpp"
 #include "loads.hpp"
+#include "partial_supports.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace hmps {
 
+namespace {
+
+void drift_master(const Model& model, State& state, int i, double dt, bool small) {
+    for (int c = 0; c < 3; ++c)
+        state.position[3 * i + c] += dt * state.velocity[3 * i + c];
+    if (small)
+        director::drift_small(model, state, i, dt);
+    else
+        director::drift_finite(state, i, dt);
+}
+
+} // namespace
+
 void step(const Model& model, State& state, double dt) {
     const double half = 0.5 * dt;
     const bool small = model.rotations == Rotations::small;
-    // First half kick and drift, per master.
+    const bool bare = model.bare_kernel();
+    if (bare) {
+        // First half kick and drift fused, per master.
 #pragma omp parallel for schedule(static)
-    for (int i = 0; i < model.masters; ++i) {
-        const double a = half * model.inverse_mass[i];
-        for (int c = 0; c < 3; ++c) {
-            double& v = state.velocity[3 * i + c];
-            v += a * state.force[3 * i + c];
-            state.position[3 * i + c] += dt * v;
+        for (int i = 0; i < model.masters; ++i) {
+            kernel::kick_master(model, state, i, half, small);
+            drift_master(model, state, i, dt, small);
         }
-        if (small) {
-            director::kick_small(model, state, i, half);
-            director::drift_small(model, state, i, dt);
-        } else {
-            director::kick_finite(model, state, i, half);
-            director::drift_finite(state, i, dt);
-        }
+    } else {
+        kernel::kick_pass(model, state, half);
+        if (!model.projections.empty()) project_velocities(model, state);
+#pragma omp parallel for schedule(static)
+        for (int i = 0; i < model.masters; ++i)
+            drift_master(model, state, i, dt, small);
     }
     kernel::slave_pass(model, state);
     state.time += dt;
     ++state.step;
-    if (model.loads.empty()) {
-        kernel::gather_pass(model, state, half); // the bare kernel: gather and kick fused
+    if (bare) {
+        kernel::gather_pass(model, state, half); // gather and second half kick fused
         return;
     }
     kernel::gather_pass(model, state, 0.0);
-    apply_loads(model, state, dt); // at t + dt, with the half-step velocities for the work
+    if (!model.loads.empty())
+        apply_loads(model, state, dt); // at t + dt, half-step velocities for the work
     kernel::kick_pass(model, state, half);
+    if (!model.projections.empty()) project_velocities(model, state);
 }
 
 } // namespace hmps

@@ -60,17 +60,6 @@ inline SlaveMeasures measures(const Model& model, int s, const SlaveGradients& q
     return m;
 }
 
-// v += dt f / m and the director kick of either model.
-inline void kick_master(const Model& model, State& state, int i, double dt, bool small) {
-    const double a = dt * model.inverse_mass[i];
-    for (int c = 0; c < 3; ++c)
-        state.velocity[3 * i + c] += a * state.force[3 * i + c];
-    if (small)
-        director::kick_small(model, state, i, dt);
-    else
-        director::kick_finite(model, state, i, dt);
-}
-
 } // namespace
 
 SlaveMeasures slave_measures(const Model& model, const State& state, int slave) {

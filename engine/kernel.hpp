@@ -3,6 +3,7 @@
 // them into forces in a fixed order (FORMULATION.md §3-4). Internal to the engine.
 #pragma once
 
+#include "director.hpp"
 #include "state.hpp"
 
 namespace hmps::kernel {
@@ -30,6 +31,17 @@ void slave_pass(const Model& model, State& state);
 // For every master: gathers force and director force from the slave pass, then, when
 // kick_dt > 0, kicks the velocities by kick_dt (the second half kick of a step).
 void gather_pass(const Model& model, State& state, double kick_dt);
+
+// v += dt f / m and the director kick of either model, for one master.
+inline void kick_master(const Model& model, State& state, int i, double dt, bool small) {
+    const double a = dt * model.inverse_mass[i];
+    for (int c = 0; c < 3; ++c)
+        state.velocity[3 * i + c] += a * state.force[3 * i + c];
+    if (small)
+        director::kick_small(model, state, i, dt);
+    else
+        director::kick_finite(model, state, i, dt);
+}
 
 // Kicks every master's velocities by dt with the forces in the state.
 void kick_pass(const Model& model, State& state, double dt);

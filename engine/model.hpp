@@ -4,6 +4,7 @@
 
 #include "geometry.hpp"
 #include "loads.hpp"
+#include "partial_supports.hpp"
 
 #include <vector>
 
@@ -27,6 +28,7 @@ struct ModelSettings {
     double small_rotation_bound = 0.3; // rad: largest |theta| the small model accepts
     std::vector<Support> support;      // per master; empty means all free
     std::vector<LoadSpec> loads;
+    std::vector<PartialSupportSpec> partial_supports;
 };
 
 struct Model {
@@ -67,7 +69,10 @@ struct Model {
     std::vector<int> gather_entry;  // stencil entry index
     std::vector<int> entry_slave;   // slave of each stencil entry
 
-    std::vector<Load> loads; // empty: the step runs the bare kernel
+    std::vector<Load> loads;             // empty: no load pass
+    std::vector<Projection> projections; // partial supports; empty: no projection pass
+    // True when a step is just the bare kernel (no loads, no projections to apply).
+    bool bare_kernel() const { return loads.empty() && projections.empty(); }
 
     // Faces of the reference surface split into triangles (3 masters each), for output
     // and follower pressure.
