@@ -307,10 +307,13 @@ const KeySpec scene_keys[] = {
      .kind = ValueKind::integer,
      .unit = "-",
      .presence = Presence::defaulted,
-     .default_value = "4",
+     .default_value = "1",
      .min = at_least(1),
      .max = at_most(16),
-     .description = "Multisampling per pixel (1 = off): smoother edges, slower frames."},
+     .description = "Multisampling per pixel (1 = off), up to the GL context's maximum (4 with "
+                    "Mesa's llvmpipe): smoother edges, but in software any multisampling about "
+                    "doubles the drawing time, too slow for a 1280x720 movie in real time; 4 "
+                    "suits stills."},
     {.path = "render.png_compression",
      .kind = ValueKind::integer,
      .unit = "-",
@@ -318,8 +321,9 @@ const KeySpec scene_keys[] = {
      .default_value = "1",
      .min = at_least(0),
      .max = at_most(9),
-     .description = "zlib level of PNG frames and snapshots: 1 is several times faster than 9 "
-                    "for files about a third larger."},
+     .description = "Deflate level of PNG frames and snapshots. With stb's encoder levels 0 to 5 "
+                    "make the same file; 9 is about 15 % slower for a 4 % smaller one (1280x720 "
+                    "frame: 37 ms, 348 kB at 1; 44 ms, 335 kB at 9)."},
     {.path = "camera.azimuth",
      .unit = "deg",
      .presence = Presence::defaulted,

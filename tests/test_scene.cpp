@@ -430,6 +430,7 @@ TEST_CASE("[render] and [camera] default to a 1280x720, 30 fps movie seen by the
     CHECK(render.fps == 30.0);
     CHECK(render.time_scale == 1.0);
     CHECK(render.png_compression == 1);
+    CHECK(render.draw.samples == 1); // multisampling is too slow in software for movies
     CHECK(render.draw.surface);
     CHECK_FALSE(render.draw.masters);
     CHECK(render.draw.colour_field == Field::vertical_displacement);
@@ -454,7 +455,7 @@ overlay = false
 field = "von_mises"
 range = [0.0, 2e3]
 director_length = 0.25
-samples = 1
+samples = 3
 png_compression = 6
 
 [camera]
@@ -479,7 +480,7 @@ projection = "orthographic"
     CHECK(render.draw.range_min == 0.0);
     CHECK(render.draw.range_max == 2e3);
     CHECK(render.draw.director_length == 0.25);
-    CHECK(render.draw.samples == 1);
+    CHECK(render.draw.samples == 3);
     CHECK_FALSE(render.camera.auto_target);
     CHECK(render.camera.target[2] == 1.0);
     CHECK(render.camera.look_at);
