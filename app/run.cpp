@@ -45,11 +45,18 @@ long long Run::steps_to_reach(double end_time) const {
 }
 
 void Run::advance_to(double end_time) {
+    advance_to_step(steps_to_reach(end_time));
+}
+
+void Run::advance_steps(long long count) {
+    advance_to_step(state_.step + count);
+}
+
+void Run::advance_to_step(long long end_step) {
     if (!initial_state_checked_) {
         initial_state_checked_ = true;
         check();
     }
-    const long long end_step = steps_to_reach(end_time);
     while (state_.step < end_step) {
         step(model_, state_, settings_.dt);
         record_step();

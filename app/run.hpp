@@ -34,6 +34,8 @@ class Run {
     // NumericalFailure (one line: step, time, what, where, what to change); everything
     // recorded up to and including the failing state stays available.
     void advance_to(double end_time);
+    // Exactly `count` more steps, recorded and checked as in advance_to().
+    void advance_steps(long long count);
     // The first step count whose time is not before end_time (up to round-off): the run
     // never stops short of end_time nor overshoots it by a whole step.
     long long steps_to_reach(double end_time) const;
@@ -51,6 +53,7 @@ class Run {
     double max_energy_error() const { return max_energy_error_; } // over checks and samples
 
   private:
+    void advance_to_step(long long end_step);
     void record_step();
     void record_sample();
     double energy_error(double total) const;
