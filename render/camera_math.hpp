@@ -1,0 +1,54 @@
+// Where the camera stands and how it projects, from a Camera and the box it has to keep in
+// view. Public so that tests can check where the shell lands in an image with the same math.
+#pragma once
+
+#include "renderer.hpp"
+
+#include <glm/glm.hpp>
+
+namespace hmps::render {
+
+struct Bounds {
+    glm::dvec3 lo{0.0}, hi{0.0};
+    glm::dvec3 centre() const { return 0.5 * (lo + hi); }
+    double largest_extent() const;
+};
+
+Bounds reference_bounds(const Model& model);
+Bounds current_bounds(const State& state);
+
+// Room for the deformation, as a fraction of the largest reference extent (at least one
+// spacing): the reference box grows by it along the directions in which the shell is thin
+// (out of a plate's plane), scaled down along those in which it is thick. The camera and the
+// ground stay still while the shell moves less than this.
+inline constexpr double deformation_margin = 0.15;
+
+// The box the automatic camera frames and the ground lies under: the reference box grown for
+// the deformation, united with the current box so that a shell deforming further stays in
+// view.
+Bounds framing_bounds(const Model& model, const State& state);
+
+struct ViewTransform {
+    glm::dmat4 view{1.0}, projection{1.0};
+    glm::dvec3 eye{0.0}, target{0.0};
+    bool orthographic = false;
+};
+
+// The horizontal band of the frame the view is framed in, as fractions of the frame's width
+// from its left edge; the overlay panel and the colour bar cover the rest.
+struct FrameBand {
+    double left = 0.0, right = 1.0;
+};
+
+// aspect: the frame's width / height. The view centre moves to the middle of the band (a lens
+// shift: the camera does not turn) and the automatic distance fits the framed box into it.
+// Throws RenderError for a camera that defines no view (look-at eye on the target, up along the
+// line of sight, field of view outside (0, 180) degrees, negative distance).
+ViewTransform view_transform(const Camera& camera, const Bounds& framing, double aspect,
+                             FrameBand band = {});
+
+// Pixel coordinates of a point: x to the right from the left edge, y down from the top row,
+// as in the images draw() returns.
+glm::dvec2 to_pixel(const ViewTransform& transform, const glm::dvec3& point, int width, int height);
+
+} // namespace hmps::render
