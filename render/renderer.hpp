@@ -27,7 +27,8 @@ struct Camera {
     // Orbit about the target (degrees; elevation from the x-y plane, azimuth from +x about +z).
     double azimuth = -60.0, elevation = 30.0;
     double distance = 0.0;            // m; 0 = fit the shell's bounding box in view
-    bool auto_target = true;          // target = centre of the reference bounding box
+    bool auto_target = true;          // target = centre of framing_bounds() in camera_math.hpp:
+                                      // the reference box grown for the deformation
     double target[3] = {0, 0, 0};     // m, used when !auto_target
     bool look_at = false;             // use position/target/up instead of the orbit
     double position[3] = {0, 0, 10};  // m
@@ -40,7 +41,8 @@ struct DrawOptions {
     bool surface = true;   // smooth-shaded, two-sided mid-surface
     bool masters = false;  // masters as shaded spheres (point sprites)
     bool slaves = false;   // slaves as small points at bond midpoints
-    bool directors = true; // line from each master along its director
+    bool directors = true; // line from each master along its director (on a lattice finer
+                           // than ~10 pixels, from every n-th master along each direction)
     bool ground = true;    // ground grid below the shell
     bool markers = true;   // clamped/pinned masters and probes marked
     bool colour_bar = true;
@@ -48,11 +50,17 @@ struct DrawOptions {
     std::optional<Field> colour_field; // none: plain surface colour
     bool automatic_range = true;       // else [range_min, range_max]; a fixed range does not flicker
     double range_min = 0.0, range_max = 1.0;
-    double director_length = 0.0;      // m; 0 = half the spacing
+    double director_length = 0.0;      // m; 0 = half the spacing of the drawn directors
     double master_radius = 0.0;        // m; 0 = a fifth of the spacing
     Color background{1.0f, 1.0f, 1.0f};
     Color surface_colour{0.70f, 0.75f, 0.85f};
-    int samples = 4;                   // multisampling (1 = off)
+    Color master_colour{0.25f, 0.28f, 0.36f};
+    Color slave_colour{0.45f, 0.45f, 0.48f};
+    Color director_colour{0.09f, 0.11f, 0.18f};
+    Color clamp_colour{0.85f, 0.12f, 0.10f}; // markers of clamped masters
+    Color pin_colour{1.00f, 0.55f, 0.00f};   // of pinned masters
+    Color probe_colour{0.80f, 0.10f, 0.80f}; // of FrameInfo::probe_masters, drawn larger
+    int samples = 4;                   // multisampling, 1 (off) .. GL_MAX_SAMPLES (4 on llvmpipe)
 };
 
 // What the overlay shows; spans stay valid during draw().
@@ -81,9 +89,13 @@ class Renderer {
     int width() const;
     int height() const;
 
-    // Draws and reads back one frame (top row first).
+    // Draws and reads back one frame (top row first). Throws RenderError for options, a camera
+    // or a state it cannot draw (array sizes that do not match the model, indices out of range).
     Image draw(const Model& model, const State& state, const DrawOptions& options,
                const Camera& camera, const FrameInfo* overlay);
+    // The same into an image whose storage is reused from frame to frame.
+    void draw(const Model& model, const State& state, const DrawOptions& options,
+              const Camera& camera, const FrameInfo* overlay, Image& image);
 
   private:
     struct Impl;

@@ -1,0 +1,302 @@
+#include "renderer.hpp"
+
+#include "camera_math.hpp"
+#include "colour_bar.hpp"
+#include "director_lines.hpp"
+#include "gl.hpp"
+#include "ground_grid.hpp"
+#include "imgui_layer.hpp"
+#include "overlay.hpp"
+#include "point_sprites.hpp"
+#include "render_targets.hpp"
+#include "surface_mesh.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+namespace hmps::render {
+
+namespace {
+
+constexpr int smallest_side = 16, largest_side = 8192;
+
+void check_size(int width, int height) {
+    if (width < smallest_side || width > largest_side || height < smallest_side ||
+        height > largest_side)
+        throw RenderError("frame size " + std::to_string(width) + "x" + std::to_string(height) +
+                          " is outside " + std::to_string(smallest_side) + ".." +
+                          std::to_string(largest_side) + " pixels per side");
+}
+
+bool finite_non_negative(double value) {
+    return std::isfinite(value) && value >= 0;
+}
+
+void check_options(const DrawOptions& options, int max_samples) {
+    if (options.samples < 1 || options.samples > max_samples)
+        throw RenderError("samples " + std::to_string(options.samples) + " is outside 1.." +
+                          std::to_string(max_samples) + " (GL_MAX_SAMPLES of this context)");
+    if (!finite_non_negative(options.director_length))
+        throw RenderError("director_length must be 0 (half the spacing) or a length in m");
+    if (!finite_non_negative(options.master_radius))
+        throw RenderError("master_radius must be 0 (a fifth of the spacing) or a length in m");
+    if (options.colour_field && !options.automatic_range &&
+        !(std::isfinite(options.range_min) && std::isfinite(options.range_max) &&
+          options.range_max > options.range_min))
+        throw RenderError("a fixed colour range needs finite range_min < range_max");
+}
+
+void check_data(const Model& model, const State& state, const DrawOptions& options,
+                const FrameInfo* info) {
+    const std::size_t coordinates = 3 * static_cast<std::size_t>(model.masters);
+    if (state.position.size() != coordinates || state.director.size() != coordinates)
+        throw RenderError("state has " + std::to_string(state.position.size() / 3) +
+                          " positions and " + std::to_string(state.director.size() / 3) +
+                          " directors for a model of " + std::to_string(model.masters) +
+                          " masters");
+    if (model.reference_position.size() != coordinates ||
+        model.support.size() != static_cast<std::size_t>(model.masters))
+        throw RenderError("model's per-master arrays do not match its master count");
+    const auto is_master = [&](int i) { return i >= 0 && i < model.masters; };
+    if (!std::all_of(model.surface_triangles.begin(), model.surface_triangles.end(), is_master) ||
+        model.surface_triangles.size() % 3 != 0)
+        throw RenderError("model's surface triangles name masters it does not have");
+    if (options.slaves &&
+        (model.stencil_offset.size() != static_cast<std::size_t>(model.slaves) + 1 ||
+         !std::all_of(model.stencil_master.begin(), model.stencil_master.end(), is_master)))
+        throw RenderError("model's slave stencils do not match its masters");
+    if (info && !std::all_of(info->probe_masters.begin(), info->probe_masters.end(), is_master))
+        throw RenderError("a probe names a master the model does not have");
+}
+
+bool is_light(Color c) {
+    return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b > 0.5f;
+}
+
+glm::vec3 rgb(Color c) {
+    return {c.r, c.g, c.b};
+}
+
+glm::vec3 position_of(const State& state, int i) {
+    return {state.position[3 * i], state.position[3 * i + 1], state.position[3 * i + 2]};
+}
+
+} // namespace
+
+struct Renderer::Impl {
+    Impl(OffscreenContext& context, int width, int height)
+        : context(context), width(width), height(height) {
+        glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+    }
+
+    void colour_range(const DrawOptions& options, double& lo, double& hi) const;
+    FrameBand lay_out_text(const DrawOptions& options, const FrameInfo* info, double lo, double hi);
+    void build_sprites(const Model& model, const State& state, const DrawOptions& options,
+                       const FrameInfo* info);
+    void draw_scene(const Model& model, const State& state, const DrawOptions& options,
+                    const FrameInfo* info, const Bounds& framing, const ViewTransform& transform,
+                    double lo, double hi);
+
+    OffscreenContext& context;
+    int width, height;
+    int max_samples = 1;
+    RenderTargets targets;
+    SurfaceMesh surface;
+    PointSprites sprites;
+    DirectorLines directors;
+    GroundGrid ground;
+    ImguiLayer imgui;
+    // Reused from frame to frame.
+    std::vector<double> field_values;
+    std::vector<Sprite> master_sprites, marker_sprites, slave_sprites;
+    std::vector<std::uint8_t> staging;
+    bool overlay_laid_out = false;
+};
+
+void Renderer::Impl::colour_range(const DrawOptions& options, double& lo, double& hi) const {
+    if (!options.automatic_range) {
+        lo = options.range_min, hi = options.range_max;
+        return;
+    }
+    lo = hi = 0;
+    bool first = true;
+    for (const double v : field_values) {
+        if (!std::isfinite(v)) continue;
+        lo = first ? v : std::min(lo, v);
+        hi = first ? v : std::max(hi, v);
+        first = false;
+    }
+}
+
+// Starts the ImGui frame and lays out the colour bar and the overlay panel; ImGui draws them
+// once the scene is resolved. Returns the band of the frame they leave to the shell.
+FrameBand Renderer::Impl::lay_out_text(const DrawOptions& options, const FrameInfo* info, double lo,
+                                       double hi) {
+    const bool colour_bar = options.colour_bar && options.colour_field;
+    const bool panel = options.overlay && info;
+    const bool light = is_light(options.background);
+    FrameBand band;
+    const auto lay_out = [&] {
+        imgui.begin_frame(width, height, light);
+        if (colour_bar)
+            band.right = draw_colour_bar({*options.colour_field, lo, hi}, width, height,
+                                         imgui.text_height(), light) /
+                         width;
+        if (panel) band.left = draw_overlay(*info, imgui.text_height()) / width;
+    };
+    // ImGui sizes a new panel from its first frame and only shows it from the second.
+    if (panel && !overlay_laid_out) {
+        lay_out();
+        imgui.discard_frame();
+        overlay_laid_out = true;
+    }
+    lay_out();
+    // In a frame too small for its text, the text covers the shell rather than squeezing it
+    // into a sliver.
+    return band.right - band.left < 0.4 ? FrameBand{} : band;
+}
+
+void Renderer::Impl::build_sprites(const Model& model, const State& state,
+                                   const DrawOptions& options, const FrameInfo* info) {
+    const float radius =
+        static_cast<float>(options.master_radius > 0 ? options.master_radius : 0.2 * model.spacing);
+    master_sprites.clear();
+    marker_sprites.clear();
+    slave_sprites.clear();
+    for (int i = 0; i < model.masters; ++i) {
+        const Support support = model.support[i];
+        if (options.markers && support != Support::free)
+            marker_sprites.push_back(
+                {position_of(state, i),
+                 rgb(support == Support::clamp ? options.clamp_colour : options.pin_colour),
+                 radius});
+        else if (options.masters)
+            master_sprites.push_back({position_of(state, i), rgb(options.master_colour), radius});
+    }
+    if (options.markers && info)
+        for (const int i : info->probe_masters)
+            marker_sprites.push_back(
+                {position_of(state, i), rgb(options.probe_colour), 1.8f * radius});
+    if (options.slaves)
+        for (int s = 0; s < model.slaves; ++s) {
+            // At the midpoint of its bond: the stencil's first two masters are its end points.
+            const int a = model.stencil_master[model.stencil_offset[s]];
+            const int b = model.stencil_master[model.stencil_offset[s] + 1];
+            slave_sprites.push_back({0.5f * (position_of(state, a) + position_of(state, b)),
+                                     rgb(options.slave_colour), 0.5f * radius});
+        }
+}
+
+void Renderer::Impl::draw_scene(const Model& model, const State& state, const DrawOptions& options,
+                                const FrameInfo* info, const Bounds& framing,
+                                const ViewTransform& transform, double lo, double hi) {
+    SceneView view;
+    view.view = glm::mat4(transform.view);
+    view.projection = glm::mat4(transform.projection);
+    view.up_in_view = glm::mat3(view.view) * glm::vec3(0.0f, 0.0f, 1.0f);
+    view.orthographic = transform.orthographic;
+    view.width = width, view.height = height;
+
+    targets.bind_scene();
+    const Color& background = options.background;
+    glClearColor(background.r, background.g, background.b, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDisable(GL_CULL_FACE);
+
+    if (options.surface) {
+        SurfaceColouring colouring;
+        colouring.values = options.colour_field ? &field_values : nullptr;
+        colouring.lo = lo, colouring.hi = hi;
+        colouring.plain = options.surface_colour;
+        surface.draw(model, state, colouring, view);
+    }
+
+    // Pixel sizes are tuned on 720-line frames and scale with the height.
+    const float frame_scale = static_cast<float>(height) / 720.0f;
+    const bool multisampled = options.samples > 1;
+    build_sprites(model, state, options, info);
+    sprites.draw(master_sprites, 1.0f, multisampled, view);
+    sprites.draw(marker_sprites, std::max(2.0f, 3.0f * frame_scale), multisampled, view);
+    sprites.draw(slave_sprites, 1.0f, multisampled, view);
+
+    if (options.directors) {
+        // The lattice spacing's size on screen at the target's depth.
+        const double depth =
+            transform.orthographic ? 1.0 : glm::length(transform.eye - transform.target);
+        const double spacing_pixels =
+            model.spacing * transform.projection[1][1] * 0.5 * height / depth;
+        const int stride = director_stride(spacing_pixels, 10.0 * frame_scale);
+        const double length =
+            options.director_length > 0 ? options.director_length : 0.5 * stride * model.spacing;
+        directors.draw(model, state, stride, length, options.director_colour,
+                       std::max(1.0f, frame_scale), view);
+    }
+    if (options.ground)
+        ground.draw(framing, current_bounds(state), transform.eye, background, view);
+    targets.resolve();
+}
+
+Renderer::Renderer(OffscreenContext& context, int width, int height) {
+    check_size(width, height);
+    context.make_current();
+    impl_ = std::make_unique<Impl>(context, width, height);
+}
+
+Renderer::~Renderer() {
+    // The GL objects die with impl_; they belong to this renderer's context.
+    try {
+        impl_->context.make_current();
+    } catch (const RenderError&) {
+        // Nothing else can be done in a destructor; the context is on its way out too.
+    }
+}
+
+void Renderer::resize(int width, int height) {
+    check_size(width, height);
+    impl_->width = width, impl_->height = height;
+}
+
+int Renderer::width() const {
+    return impl_->width;
+}
+int Renderer::height() const {
+    return impl_->height;
+}
+
+Image Renderer::draw(const Model& model, const State& state, const DrawOptions& options,
+                     const Camera& camera, const FrameInfo* overlay) {
+    Image image;
+    draw(model, state, options, camera, overlay, image);
+    return image;
+}
+
+void Renderer::draw(const Model& model, const State& state, const DrawOptions& options,
+                    const Camera& camera, const FrameInfo* overlay, Image& image) {
+    Impl& m = *impl_;
+    m.context.make_current();
+    check_options(options, m.max_samples);
+    check_data(model, state, options, overlay);
+    m.targets.configure(m.width, m.height, options.samples);
+
+    double lo = 0, hi = 0;
+    if (options.colour_field) {
+        master_field(model, state, *options.colour_field, m.field_values);
+        m.colour_range(options, lo, hi);
+    }
+    // The text goes first: the colour bar's and the panel's widths decide where the camera
+    // frames the shell.
+    const bool text = (options.colour_bar && options.colour_field) || (options.overlay && overlay);
+    const FrameBand band = text ? m.lay_out_text(options, overlay, lo, hi) : FrameBand{};
+    const Bounds framing = framing_bounds(model, state);
+    const ViewTransform transform =
+        view_transform(camera, framing, static_cast<double>(m.width) / m.height, band);
+    m.draw_scene(model, state, options, overlay, framing, transform, lo, hi);
+    if (text) m.imgui.end_frame();
+    m.targets.read_back(image, m.staging);
+}
+
+} // namespace hmps::render
