@@ -29,13 +29,36 @@ target_link_libraries(hmps_app PUBLIC hmps_engine tomlplusplus::tomlplusplus)
 add_executable(hmps app/main.cpp)
 target_link_libraries(hmps PRIVATE hmps_app)
 
+# render/: off-screen OpenGL frames of a Model and State (OSMesa core profile, GLSL 330, Dear
+# ImGui text). Links OSMesa and never libGL: with both, GL calls reach libGL's dispatch instead
+# of OSMesa's context and every frame comes out black.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+find_package(glm REQUIRED)
+# Debian ships the OpenGL 3 backend prebuilt in libimgui.a, but that copy loads GL through its
+# own loader, which fails under OSMesa; this source is compiled against OSMesa's GL instead.
+set(HMPS_IMGUI_OPENGL3_BACKEND /usr/share/doc/libimgui-dev/examples/backends/imgui_impl_opengl3.cpp
+    CACHE FILEPATH "Dear ImGui's imgui_impl_opengl3.cpp")
+if(NOT EXISTS ${HMPS_IMGUI_OPENGL3_BACKEND})
+  message(FATAL_ERROR "imgui_impl_opengl3.cpp not found at ${HMPS_IMGUI_OPENGL3_BACKEND} (libimgui-dev)")
+endif()
+set_source_files_properties(${HMPS_IMGUI_OPENGL3_BACKEND} PROPERTIES
+  COMPILE_DEFINITIONS IMGUI_IMPL_OPENGL_LOADER_CUSTOM
+  COMPILE_OPTIONS "-include;${CMAKE_SOURCE_DIR}/render/gl.hpp;-isystem;${IMGUI_INCLUDEDIR}/backends")
+file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/render/*.cpp)
+add_library(hmps_render STATIC ${RENDER_SOURCES} ${HMPS_IMGUI_OPENGL3_BACKEND})
+target_link_libraries(hmps_render PUBLIC hmps_engine glm::glm PRIVATE PkgConfig::OSMESA PkgConfig::IMGUI)
+# app/ draws its frames through render/.
+target_link_libraries(hmps_app PUBLIC hmps_render)
+
 include(CTest)
 if(BUILD_TESTING)
   find_package(Catch2 2 REQUIRED)
   include(Catch)
   file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
   add_executable(hmps_tests ${TEST_SOURCES})
-  target_link_libraries(hmps_tests PRIVATE hmps_app Catch2::Catch2)
+  target_link_libraries(hmps_tests PRIVATE hmps_app hmps_render Catch2::Catch2)
   target_compile_definitions(hmps_tests PRIVATE
     HMPS_EXECUTABLE="$<TARGET_FILE:hmps>"
     HMPS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
