@@ -52,6 +52,9 @@ target_link_libraries(hmps_render PUBLIC hmps_engine glm::glm PRIVATE PkgConfig:
 # app/ draws its frames through render/.
 target_link_libraries(hmps_app PUBLIC hmps_render)
 
+add_executable(hmps_render_benchmark bench/render_benchmark.cpp)
+target_link_libraries(hmps_render_benchmark PRIVATE hmps_render)
+
 include(CTest)
 if(BUILD_TESTING)
   find_package(Catch2 2 REQUIRED)
