@@ -197,7 +197,7 @@ void Renderer::Impl::draw_scene(const Model& model, const State& state, const Dr
     view.projection = glm::mat4(transform.projection);
     view.up_in_view = glm::mat3(view.view) * glm::vec3(0.0f, 0.0f, 1.0f);
     view.orthographic = transform.orthographic;
-    view.width = width, view.height = height;
+    view.height = height;
 
     targets.bind_scene();
     const Color& background = options.background;
