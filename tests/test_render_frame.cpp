@@ -172,6 +172,18 @@ TEST_CASE("clamped masters and probes are marked in their colours", "[render]") 
     CHECK(test::count_pixels(unmarked, is_magenta) == 0);
 }
 
+TEST_CASE("pinned masters are marked in orange", "[render]") {
+    const Model model = test::render_cantilever_model(Support::pin);
+    const State state = test::bent_cantilever_state(model, 0.01);
+    Renderer renderer(test::shared_render_context(), width, height);
+    DrawOptions options = surface_only();
+    options.markers = true;
+    const auto orange = [](Rgb c) { return c.r > 150 && c.g > 60 && c.g < 150 && c.b < 60; };
+    CHECK(test::count_pixels(renderer.draw(model, state, options, Camera{}, nullptr), orange) > 30);
+    options.markers = false;
+    CHECK(test::count_pixels(renderer.draw(model, state, options, Camera{}, nullptr), orange) == 0);
+}
+
 TEST_CASE("directors are drawn along the state's directors, not the surface normals", "[render]") {
     const Model model = test::render_cantilever_model();
     Renderer renderer(test::shared_render_context(), width, height);

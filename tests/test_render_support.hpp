@@ -18,7 +18,8 @@
 
 namespace hmps::test {
 
-inline Model render_cantilever_model() {
+// far_edge: the support of the edge x = 10 m (free for the cantilever).
+inline Model render_cantilever_model(Support far_edge = Support::free) {
     const ShellGeometry geometry = make_rectangle({10.0, 10.0, 1.0});
     ModelSettings settings;
     settings.thickness = 2.0;
@@ -26,6 +27,8 @@ inline Model render_cantilever_model() {
     settings.support.assign(geometry.masters(), Support::free);
     for (const int i : select_edge(geometry, Edge::x_min))
         settings.support[i] = Support::clamp;
+    for (const int i : select_edge(geometry, Edge::x_max))
+        settings.support[i] = far_edge;
     return build_model(geometry, settings);
 }
 
