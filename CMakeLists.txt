@@ -49,8 +49,9 @@ set_source_files_properties(${HMPS_IMGUI_OPENGL3_BACKEND} PROPERTIES
 file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/render/*.cpp)
 add_library(hmps_render STATIC ${RENDER_SOURCES} ${HMPS_IMGUI_OPENGL3_BACKEND})
 target_link_libraries(hmps_render PUBLIC hmps_engine glm::glm PRIVATE PkgConfig::OSMESA PkgConfig::IMGUI)
-# app/ draws its frames through render/.
-target_link_libraries(hmps_app PUBLIC hmps_render)
+# app/ draws its frames through render/, and encodes them on a thread of its own.
+find_package(Threads REQUIRED)
+target_link_libraries(hmps_app PUBLIC hmps_render Threads::Threads)
 
 add_executable(hmps_render_benchmark bench/render_benchmark.cpp)
 target_link_libraries(hmps_render_benchmark PRIVATE hmps_render)

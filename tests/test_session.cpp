@@ -1,0 +1,200 @@
+// The session that front ends drive: stepping, playback, reset, parameter and camera changes,
+// sticky numerical failures, frames and outputs. A coarse cantilever keeps it fast.
+#include "app_test_support.hpp"
+
+#include "app/errors.hpp"
+#include "app/session.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace hmps;
+using namespace hmps::test;
+using Catch::Matchers::Contains;
+
+namespace {
+
+const std::string cantilever_path = std::string(HMPS_SOURCE_DIR) + "/scenes/cantilever.toml";
+
+Session coarse_session(std::vector<std::string> overrides = {}) {
+    overrides.insert(overrides.begin(), "shell.spacing=1");
+    return Session(cantilever_path, overrides, 1.0);
+}
+
+void check_same_state(const State& a, const State& b) {
+    CHECK(a.time == b.time);
+    CHECK(a.step == b.step);
+    CHECK(a.position == b.position);
+    CHECK(a.velocity == b.velocity);
+    CHECK(a.director == b.director);
+    CHECK(a.theta == b.theta);
+    CHECK(a.theta_rate == b.theta_rate);
+    CHECK(a.angular_velocity == b.angular_velocity);
+    CHECK(a.force == b.force);
+}
+
+} // namespace
+
+TEST_CASE("a session starts at t = 0, paused, with the run's end time", "[session]") {
+    Session session = coarse_session();
+    CHECK(session.state().step == 0);
+    CHECK(session.state().time == 0.0);
+    CHECK_FALSE(session.running());
+    CHECK(session.end_time() == 1.0);
+    CHECK(session.run().model().masters == 121);
+    CHECK(session.run().timeseries().rows() == 1);
+    CHECK(Session(cantilever_path).end_time() == 20.0); // scene.duration without an until
+}
+
+TEST_CASE("step(n) takes exactly n steps and advance_to() reaches the time", "[session]") {
+    Session session = coarse_session();
+    const double dt = session.run().settings().dt;
+    session.step(5);
+    CHECK(session.state().step == 5);
+    CHECK(session.state().time == Approx(5 * dt));
+    session.step();
+    CHECK(session.state().step == 6);
+    session.advance_to(0.5);
+    CHECK(session.state().time >= 0.5 - 1e-12);
+    CHECK(session.state().time < 0.5 + dt);
+    CHECK(session.stepping_seconds() > 0.0);
+}
+
+TEST_CASE("ticks advance time only while started, at render.time_scale", "[session]") {
+    Session session = coarse_session({"render.time_scale=2"});
+    session.tick(0.1);
+    CHECK(session.state().step == 0); // paused
+    session.start();
+    CHECK(session.running());
+    session.tick(0.1);
+    const double dt = session.run().settings().dt;
+    CHECK(session.state().time >= 0.2 - 1e-12);
+    CHECK(session.state().time < 0.2 + dt);
+    session.pause();
+    const long long steps = session.state().step;
+    session.tick(0.1);
+    CHECK(session.state().step == steps);
+    // Stepping by hand works while paused.
+    session.step(3);
+    CHECK(session.state().step == steps + 3);
+}
+
+TEST_CASE("reset returns to the t = 0 state bit for bit, and the run repeats exactly",
+          "[session]") {
+    Session session = coarse_session();
+    const State initial = session.state();
+    session.step(20);
+    const State after_twenty = session.state();
+    session.start();
+    session.reset();
+    CHECK_FALSE(session.running());
+    check_same_state(session.state(), initial);
+    CHECK(session.run().timeseries().rows() == 1);
+    CHECK(session.stepping_seconds() == 0.0);
+    session.step(20);
+    check_same_state(session.state(), after_twenty);
+}
+
+TEST_CASE("set_parameter rebuilds the run for a physics key", "[session]") {
+    Session session = coarse_session();
+    session.step(4);
+    session.set_parameter("shell.spacing", "0.5");
+    CHECK(session.run().model().masters == 21 * 21);
+    CHECK(session.state().step == 0);
+    CHECK(session.scene().spacing == 0.5);
+    // The same key set again replaces its earlier value.
+    session.set_parameter("shell.spacing", "2");
+    CHECK(session.run().model().masters == 6 * 6);
+    CHECK(std::count(session.overrides().begin(), session.overrides().end(), "shell.spacing=2") ==
+          1);
+    CHECK(session.overrides().size() == 1);
+}
+
+TEST_CASE("an invalid parameter throws and changes nothing", "[session][errors]") {
+    Session session = coarse_session();
+    session.step(4);
+    try {
+        session.set_parameter("shell.spacing", "-1");
+        FAIL("no InputError");
+    } catch (const InputError& error) {
+        CHECK_THAT(error.what(), Contains("--set shell.spacing") && Contains("allowed"));
+    }
+    CHECK_THROWS_AS(session.set_parameter("shell.spacng", "1"), InputError);
+    CHECK(session.state().step == 4);
+    CHECK(session.run().model().masters == 121);
+    CHECK(session.overrides() == std::vector<std::string>{"shell.spacing=1"});
+}
+
+TEST_CASE("render and camera parameters change live, without a reset", "[session][render]") {
+    Session session = coarse_session();
+    session.step(4);
+    const State before = session.state();
+    session.set_parameter("render.field", "von_mises");
+    session.set_parameter("camera.azimuth", "10");
+    CHECK(session.scene().render.draw.colour_field == Field::von_mises);
+    CHECK(session.scene().render.camera.azimuth == 10.0);
+    check_same_state(session.state(), before);
+
+    render::Camera camera = session.scene().render.camera;
+    camera.elevation = 60.0;
+    session.set_camera(camera);
+    CHECK(session.scene().render.camera.elevation == 60.0);
+    check_same_state(session.state(), before);
+    // The chosen view survives other parameters, a physics change included; a camera key
+    // derives the camera from the scene again.
+    session.set_parameter("render.width", "640");
+    CHECK(session.scene().render.camera.elevation == 60.0);
+    session.set_parameter("shell.thickness", "1");
+    CHECK(session.scene().render.camera.elevation == 60.0);
+    CHECK(session.state().step == 0);
+    session.set_parameter("camera.distance", "30");
+    CHECK(session.scene().render.camera.elevation == 30.0);
+    CHECK(session.scene().render.camera.azimuth == 10.0);
+}
+
+TEST_CASE("a numerical failure sticks until reset", "[session][errors]") {
+    Session session = coarse_session({"model.theta_max=0.01", "initial.amplitude=1"});
+    std::string message;
+    try {
+        session.advance_to(1.0);
+        FAIL("no NumericalFailure");
+    } catch (const NumericalFailure& failure) {
+        message = failure.what();
+    }
+    CHECK_THAT(message, Contains("model.theta_max"));
+    CHECK(session.failure() == message);
+    const long long failed_at = session.state().step;
+    CHECK_THROWS_WITH(session.step(1), message);
+    CHECK(session.state().step == failed_at);
+    CHECK_FALSE(session.summary().ok);
+    session.reset();
+    CHECK(session.failure().empty());
+    CHECK_NOTHROW(session.step(1));
+}
+
+TEST_CASE("frame() draws the current state at the render size", "[session][render]") {
+    Session session = coarse_session({"render.width=96", "render.height=64", "render.samples=1"});
+    session.step(10);
+    const render::Image image = session.frame();
+    CHECK(image.width == 96);
+    CHECK(image.height == 64);
+    REQUIRE(image.rgb.size() == 96u * 64u * 3u);
+    CHECK(std::any_of(image.rgb.begin(), image.rgb.end(), [](std::uint8_t v) { return v < 128; }));
+    // A live size change resizes the renderer.
+    session.set_parameter("render.width", "48");
+    const render::Image smaller = session.frame();
+    CHECK(smaller.width == 48);
+    CHECK(smaller.height == 64);
+    CHECK(session.state().step == 10);
+}
+
+TEST_CASE("the session writes the run's timeseries and summary", "[session]") {
+    ScratchDirectory directory;
+    Session session = coarse_session();
+    session.advance_to(session.end_time());
+    session.write_run_outputs(directory.path());
+    const Json summary = parse_json(read_text(directory.file("summary.json")));
+    CHECK(summary["status"].string == "ok");
+    CHECK(summary["steps"].number == session.state().step);
+    CHECK(summary["duration"].number == 1.0);
+    CHECK_THAT(read_text(directory.file("timeseries.csv")), Contains("tip_uz"));
+}
