@@ -1,0 +1,133 @@
+#include "vtk_output.hpp"
+
+#include "output.hpp"
+
+#include "engine/fields.hpp"
+
+#include <cstdio>
+#include <span>
+
+namespace hmps {
+namespace {
+
+// Enough digits for a displacement of 1e-5 m on a 10 m shell, and a third of %.17g's size.
+constexpr const char* number_format = "%.10g";
+
+void append_number(std::string& text, double value) {
+    char buffer[32];
+    const int length = std::snprintf(buffer, sizeof buffer, number_format, value);
+    text.append(buffer, static_cast<std::size_t>(length));
+}
+
+// A DataArray of Float64 tuples, one line per tuple.
+void append_array(std::string& text, const char* name, int components,
+                  std::span<const double> values) {
+    text += "        <DataArray type=\"Float64\"";
+    if (name) text += std::string(" Name=\"") + name + "\"";
+    text += " NumberOfComponents=\"" + std::to_string(components) + "\" format=\"ascii\">\n";
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        text += i % static_cast<std::size_t>(components) == 0 ? "          " : " ";
+        append_number(text, values[i]);
+        if ((i + 1) % static_cast<std::size_t>(components) == 0) text += '\n';
+    }
+    text += "        </DataArray>\n";
+}
+
+void append_integers(std::string& text, const char* name, const std::vector<int>& values,
+                     int per_line) {
+    text +=
+        std::string("        <DataArray type=\"Int32\" Name=\"") + name + "\" format=\"ascii\">\n";
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        text += i % static_cast<std::size_t>(per_line) == 0 ? "          " : " ";
+        text += std::to_string(values[i]);
+        if ((i + 1) % static_cast<std::size_t>(per_line) == 0 || i + 1 == values.size())
+            text += '\n';
+    }
+    text += "        </DataArray>\n";
+}
+
+} // namespace
+
+std::string vtk_polydata(const Model& model, const State& state) {
+    const std::size_t masters = static_cast<std::size_t>(model.masters);
+    const std::size_t triangles = model.surface_triangles.size() / 3;
+    std::string text;
+    text.reserve(masters * 200 + triangles * 40);
+    text += "<?xml version=\"1.0\"?>\n"
+            "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+            "  <PolyData>\n"
+            "    <FieldData>\n"
+            "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" "
+            "format=\"ascii\">";
+    append_number(text, state.time);
+    text += "</DataArray>\n"
+            "    </FieldData>\n"
+            "    <Piece NumberOfPoints=\"" +
+            std::to_string(masters) + "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" " +
+            "NumberOfStrips=\"0\" NumberOfPolys=\"" + std::to_string(triangles) + "\">\n";
+
+    text += "      <PointData Vectors=\"displacement\">\n";
+    append_array(text, "director", 3, state.director);
+    std::vector<double> values(3 * masters);
+    for (std::size_t i = 0; i < values.size(); ++i)
+        values[i] = state.position[i] - model.reference_position[i];
+    append_array(text, "displacement", 3, values);
+    const std::pair<const char*, Field> fields[] = {
+        {"membrane_energy_density", Field::membrane_energy_density},
+        {"bending_energy_density", Field::bending_energy_density},
+        {"von_mises", Field::von_mises},
+        {"director_angle", Field::director_angle}};
+    for (const auto& [name, field] : fields) {
+        master_field(model, state, field, values);
+        append_array(text, name, 1, values);
+    }
+    text += "      </PointData>\n";
+
+    text += "      <Points>\n";
+    append_array(text, nullptr, 3, state.position);
+    text += "      </Points>\n";
+
+    text += "      <Polys>\n";
+    append_integers(text, "connectivity", model.surface_triangles, 3 * 4);
+    std::vector<int> offsets(triangles);
+    for (std::size_t t = 0; t < triangles; ++t)
+        offsets[t] = static_cast<int>(3 * (t + 1));
+    append_integers(text, "offsets", offsets, 12);
+    text += "      </Polys>\n"
+            "    </Piece>\n"
+            "  </PolyData>\n"
+            "</VTKFile>\n";
+    return text;
+}
+
+std::string vtk_collection(const std::vector<VtkFrame>& frames) {
+    std::string text = "<?xml version=\"1.0\"?>\n"
+                       "<VTKFile type=\"Collection\" version=\"0.1\" "
+                       "byte_order=\"LittleEndian\">\n"
+                       "  <Collection>\n";
+    for (const VtkFrame& frame : frames) {
+        char time[32];
+        // Full precision: frames closer than 1e-10 s apart must still have increasing times.
+        std::snprintf(time, sizeof time, "%.17g", frame.time);
+        text += std::string("    <DataSet timestep=\"") + time +
+                "\" group=\"\" part=\"0\" file=\"" + frame.file + "\"/>\n";
+    }
+    text += "  </Collection>\n"
+            "</VTKFile>\n";
+    return text;
+}
+
+VtkSeries::VtkSeries(std::filesystem::path directory, std::string name)
+    : directory_(std::move(directory)), name_(std::move(name)) {}
+
+void VtkSeries::write(double time, const std::string& polydata) {
+    char file[64];
+    std::snprintf(file, sizeof file, "_%06zu.vtp", frames_.size());
+    std::vector<VtkFrame> frames = frames_;
+    frames.push_back({time, name_ + file});
+    write_files(directory_,
+                {{frames.back().file, polydata}, {collection_file(), vtk_collection(frames)}});
+    frames_ = std::move(frames);
+}
+
+} // namespace hmps
