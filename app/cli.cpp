@@ -1,91 +1,280 @@
 #include "cli.hpp"
 
+#include "commands.hpp"
 #include "errors.hpp"
-#include "output.hpp"
+#include "movie_encoder.hpp"
+#include "number_format.hpp"
 #include "parameters.hpp"
-#include "progress.hpp"
-#include "run.hpp"
-#include "scene.hpp"
-#include "scene_setup.hpp"
-#include "summary.hpp"
+#include "usage.hpp"
 
-#include <omp.h>
+#include "render/offscreen_context.hpp"
 
+#include <algorithm>
 #include <cerrno>
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <string_view>
 
 namespace hmps {
 namespace {
 
-const std::string run_flags = "--set KEY=VALUE, --until T, --out DIR, --threads N, --quiet, --help";
+enum class Flag {
+    set,
+    until,
+    out,
+    threads,
+    quiet,
+    vtk,
+    vtk_interval,
+    frames,
+    fps,
+    time_scale,
+    size,
+    output,
+    time
+};
 
-// "--flag VALUE" or "--flag=VALUE": the value, advancing i past it.
-std::string flag_value(const std::vector<std::string>& arguments, std::size_t& i,
-                       const std::string& flag, const std::string& allowed) {
-    const std::string& argument = arguments[i];
-    if (argument.size() > flag.size() && argument[flag.size()] == '=')
-        return argument.substr(flag.size() + 1);
-    if (i + 1 >= arguments.size()) throw InputError(flag + ": missing value; allowed: " + allowed);
-    return arguments[++i];
+struct FlagSpec {
+    Flag flag;
+    std::string_view name;
+    std::string_view alias; // a short form, or empty
+    bool takes_value;
+    std::string_view allowed; // for "missing value" errors
+};
+
+constexpr FlagSpec flag_specs[] = {
+    {Flag::set, "--set", "", true, "KEY=VALUE, e.g. --set shell.spacing=0.5"},
+    {Flag::until, "--until", "", true, "a time in seconds > 0"},
+    {Flag::out, "--out", "", true, "a directory"},
+    {Flag::threads, "--threads", "", true, "an integer >= 1"},
+    {Flag::quiet, "--quiet", "-q", false, ""},
+    {Flag::vtk, "--vtk", "", true, "a directory"},
+    {Flag::vtk_interval, "--vtk-interval", "", true, "a time in seconds > 0"},
+    {Flag::frames, "--frames", "", true, "a directory"},
+    {Flag::fps, "--fps", "", true, "frames per second > 0"},
+    {Flag::time_scale, "--time-scale", "", true, "simulated seconds per movie second > 0"},
+    {Flag::size, "--size", "", true, "WxH in pixels, e.g. 1280x720"},
+    {Flag::output, "--output", "-o", true, "a file"},
+    {Flag::time, "--time", "", true, "a time in seconds >= 0"},
+};
+
+const FlagSpec& spec_of(Flag flag) {
+    return *std::find_if(std::begin(flag_specs), std::end(flag_specs),
+                         [&](const FlagSpec& spec) { return spec.flag == flag; });
 }
 
-double parse_until(const std::string& text) {
-    const std::string allowed = "a time in seconds > 0";
+std::vector<Flag> flags_of(CommandKind kind) {
+    using enum Flag;
+    switch (kind) {
+    case CommandKind::run:
+        return {set, until, out, threads, quiet, vtk, vtk_interval};
+    case CommandKind::render:
+        return {frames, set, until, fps, time_scale, size, out, vtk, threads, quiet};
+    case CommandKind::record:
+        return {output, set, until, fps, time_scale, size, out, vtk, threads, quiet};
+    case CommandKind::snapshot:
+        return {time, output, set, size, threads, quiet};
+    default:
+        return {};
+    }
+}
+
+std::string command_name(CommandKind kind) {
+    switch (kind) {
+    case CommandKind::run:
+        return "run";
+    case CommandKind::render:
+        return "render";
+    case CommandKind::record:
+        return "record";
+    case CommandKind::snapshot:
+        return "snapshot";
+    default:
+        return "";
+    }
+}
+
+std::string flag_list(CommandKind kind) {
+    std::string text;
+    for (Flag flag : flags_of(kind))
+        text += std::string(spec_of(flag).name) + ", ";
+    return text + "--help";
+}
+
+double parse_number(const std::string& flag, const std::string& text, const std::string& allowed) {
     char* end = nullptr;
     const double value = std::strtod(text.c_str(), &end);
     if (text.empty() || *end != '\0' || !std::isfinite(value))
-        throw InputError("--until: \"" + text + "\" is not a number; allowed: " + allowed);
-    if (value <= 0.0) throw InputError("--until: " + text + " is not > 0; allowed: " + allowed);
+        throw InputError(flag + ": \"" + text + "\" is not a number; allowed: " + allowed);
+    return value;
+}
+
+double parse_time(const std::string& flag, const std::string& text, bool zero_allowed) {
+    const std::string allowed = zero_allowed ? "a time in seconds >= 0" : "a time in seconds > 0";
+    const double value = parse_number(flag, text, allowed);
+    if (value < 0.0 || (value == 0.0 && !zero_allowed))
+        throw InputError(flag + ": " + text + " is out of range; allowed: " + allowed);
+    return value;
+}
+
+long parse_integer(const std::string& flag, const std::string& text, const std::string& allowed) {
+    char* end = nullptr;
+    errno = 0;
+    const long value = std::strtol(text.c_str(), &end, 10);
+    if (text.empty() || *end != '\0' || errno == ERANGE)
+        throw InputError(flag + ": \"" + text + "\" is not an integer; allowed: " + allowed);
     return value;
 }
 
 int parse_threads(const std::string& text) {
     const std::string allowed = "an integer >= 1";
-    char* end = nullptr;
-    errno = 0;
-    const long value = std::strtol(text.c_str(), &end, 10);
-    if (text.empty() || *end != '\0' || errno == ERANGE)
-        throw InputError("--threads: \"" + text + "\" is not an integer; allowed: " + allowed);
+    const long value = parse_integer("--threads", text, allowed);
     if (value < 1 || value > 4096)
         throw InputError("--threads: " + text + " is out of range; allowed: " + allowed);
     return static_cast<int>(value);
 }
 
-Command parse_run(const std::vector<std::string>& arguments) {
+// A flag that stands for a number-valued scene key: checked against the key's range now, so
+// the error names the flag, then passed on as an override of the key.
+std::string key_override(const std::string& flag, const std::string& text, std::string_view key) {
+    const KeySpec& spec = key_spec(scene_key_table(), key);
+    const std::string allowed = allowed_values(spec);
+    const double value = parse_number(flag, text, allowed);
+    if (!within_limits(spec, value))
+        throw InputError(flag + ": " + text + " is out of range; allowed: " + allowed);
+    return std::string(key) + "=" + format_number(value, "%.17g");
+}
+
+// --size WxH: one override each for render.width and render.height.
+std::vector<std::string> size_overrides(const std::string& text) {
+    const KeySpec& width = key_spec(scene_key_table(), "render.width");
+    const std::string allowed = "WxH in pixels, each " + allowed_values(width) + ", e.g. 1280x720";
+    const std::size_t x = text.find('x');
+    if (x == std::string::npos)
+        throw InputError("--size: \"" + text + "\" is not WxH; allowed: " + allowed);
+    std::vector<std::string> overrides;
+    for (const auto& [part, key] : {std::pair{text.substr(0, x), "render.width"},
+                                    std::pair{text.substr(x + 1), "render.height"}}) {
+        const long pixels = parse_integer("--size", part, allowed);
+        if (!within_limits(width, static_cast<double>(pixels)))
+            throw InputError("--size: " + text + " is out of range; allowed: " + allowed);
+        overrides.push_back(std::string(key) + "=" + std::to_string(pixels));
+    }
+    return overrides;
+}
+
+std::string non_empty(const std::string& flag, const std::string& text, std::string_view allowed) {
+    if (text.empty()) throw InputError(flag + ": empty name; allowed: " + std::string(allowed));
+    return text;
+}
+
+// The flag an argument names ("--until", "--until=2", "-o"), or nullptr.
+const FlagSpec* named_flag(const std::string& argument) {
+    for (const FlagSpec& spec : flag_specs) {
+        for (std::string_view name : {spec.name, spec.alias})
+            if (!name.empty() &&
+                (argument == name ||
+                 (spec.takes_value && argument.starts_with(std::string(name) + "="))))
+                return &spec;
+    }
+    return nullptr;
+}
+
+// "--flag VALUE" or "--flag=VALUE": the value, advancing i past it.
+std::string flag_value(const std::vector<std::string>& arguments, std::size_t& i,
+                       const FlagSpec& spec) {
+    const std::string& argument = arguments[i];
+    const std::size_t equals = argument.find('=');
+    if (equals != std::string::npos) return argument.substr(equals + 1);
+    if (i + 1 >= arguments.size())
+        throw InputError(std::string(spec.name) +
+                         ": missing value; allowed: " + std::string(spec.allowed));
+    return arguments[++i];
+}
+
+void apply_flag(const FlagSpec& spec, const std::string& value, CommandKind kind,
+                CommandOptions& options) {
+    const std::string flag(spec.name);
+    switch (spec.flag) {
+    case Flag::set:
+        options.overrides.push_back(value);
+        break;
+    case Flag::until:
+        options.until = parse_time(flag, value, false);
+        break;
+    case Flag::out:
+        options.out = non_empty(flag, value, spec.allowed);
+        break;
+    case Flag::threads:
+        options.threads = parse_threads(value);
+        break;
+    case Flag::quiet:
+        options.quiet = true;
+        break;
+    case Flag::vtk:
+        options.vtk = non_empty(flag, value, spec.allowed);
+        break;
+    case Flag::vtk_interval:
+        options.vtk_interval = parse_time(flag, value, false);
+        break;
+    case Flag::frames:
+        options.frames = non_empty(flag, value, spec.allowed);
+        break;
+    case Flag::fps:
+        options.overrides.push_back(key_override(flag, value, "render.fps"));
+        break;
+    case Flag::time_scale:
+        options.overrides.push_back(key_override(flag, value, "render.time_scale"));
+        break;
+    case Flag::size:
+        for (std::string& size : size_overrides(value))
+            options.overrides.push_back(std::move(size));
+        break;
+    case Flag::output:
+        options.output = non_empty("-o", value, spec.allowed);
+        if (kind == CommandKind::record) movie_format(*options.output);
+        if (kind == CommandKind::snapshot &&
+            std::filesystem::path(*options.output).extension() != ".png")
+            throw InputError("-o " + value +
+                             ": not a .png file; allowed: a file name ending in "
+                             ".png");
+        break;
+    case Flag::time:
+        options.time = parse_time(flag, value, true);
+        break;
+    }
+}
+
+void require(bool given, CommandKind kind, const std::string& what) {
+    if (!given)
+        throw InputError(command_name(kind) + ": missing " + what + "; allowed: hmps " +
+                         command_name(kind) + " SCENE " + what + " [options] (see hmps " +
+                         command_name(kind) + " --help)");
+}
+
+Command parse_command(CommandKind kind, const std::vector<std::string>& arguments) {
     Command command;
-    command.kind = CommandKind::run;
-    RunOptions& options = command.run;
+    command.kind = kind;
+    CommandOptions& options = command.options;
+    const std::vector<Flag> allowed = flags_of(kind);
+    const std::string name = command_name(kind);
     bool have_scene = false;
-    const auto is_flag = [&](const std::string& argument, const std::string& flag) {
-        return argument == flag || argument.starts_with(flag + "=");
-    };
     for (std::size_t i = 1; i < arguments.size(); ++i) {
         const std::string& argument = arguments[i];
         if (argument == "--help" || argument == "-h") {
-            command.kind = CommandKind::run_help;
+            command.help = true;
             return command;
-        } else if (is_flag(argument, "--set")) {
-            options.overrides.push_back(
-                flag_value(arguments, i, "--set", "KEY=VALUE, e.g. --set shell.spacing=0.5"));
-        } else if (is_flag(argument, "--until")) {
-            options.until =
-                parse_until(flag_value(arguments, i, "--until", "a time in seconds > 0"));
-        } else if (is_flag(argument, "--out")) {
-            options.out = flag_value(arguments, i, "--out", "a directory");
-            if (options.out->empty())
-                throw InputError("--out: empty directory name; allowed: a directory");
-        } else if (is_flag(argument, "--threads")) {
-            options.threads =
-                parse_threads(flag_value(arguments, i, "--threads", "an integer >= 1"));
-        } else if (argument == "--quiet" || argument == "-q") {
-            options.quiet = true;
+        }
+        const FlagSpec* spec = named_flag(argument);
+        if (spec && std::find(allowed.begin(), allowed.end(), spec->flag) != allowed.end()) {
+            const std::string value = spec->takes_value ? flag_value(arguments, i, *spec) : "";
+            apply_flag(*spec, value, kind, options);
         } else if (argument.starts_with("-") && argument != "-") {
-            throw InputError("run: unknown option " + argument + "; allowed: " + run_flags);
+            throw InputError(name + ": unknown option " + argument +
+                             "; allowed: " + flag_list(kind));
         } else if (have_scene) {
-            throw InputError("run: unexpected argument \"" + argument +
+            throw InputError(name + ": unexpected argument \"" + argument +
                              "\"; allowed: one SCENE file (give overrides with --set)");
         } else {
             options.scene = argument;
@@ -93,143 +282,74 @@ Command parse_run(const std::vector<std::string>& arguments) {
         }
     }
     if (!have_scene)
-        throw InputError("run: missing SCENE file; allowed: hmps run SCENE [" + run_flags + "]");
+        throw InputError(name + ": missing SCENE file; allowed: hmps " + name + " SCENE [" +
+                         flag_list(kind) + "]");
+    if (kind == CommandKind::render) require(options.frames.has_value(), kind, "--frames DIR");
+    if (kind == CommandKind::record) require(options.output.has_value(), kind, "-o FILE");
+    if (kind == CommandKind::snapshot) {
+        require(options.time.has_value(), kind, "--time T");
+        require(options.output.has_value(), kind, "-o FILE");
+    }
     return command;
 }
 
-int execute_run(const RunOptions& options, std::ostream& out, std::ostream& err,
-                bool stderr_is_terminal) {
-    const Scene scene = load_scene(options.scene, options.overrides);
-    const double end_time = options.until.value_or(scene.duration);
-    const std::filesystem::path directory = options.out.value_or("out/" + scene.name);
-    prepare_output_directory(directory);
-    if (options.threads) omp_set_num_threads(*options.threads);
-
-    Setup setup = build_setup(scene);
-    RunSettings settings;
-    settings.dt = setup.dt;
-    settings.output_interval =
-        scene.output_interval > 0.0 ? scene.output_interval : end_time / 500.0;
-    settings.check_interval = scene.check_interval;
-    settings.energy_growth = scene.energy_growth;
-    settings.safety = scene.safety;
-    Run run(std::move(setup.model), std::move(setup.state), std::move(setup.probes), settings);
-
-    RunFacts facts;
-    facts.lattice = setup.lattice;
-    facts.dt_stable = setup.dt_stable;
-    facts.end_time = end_time;
-    facts.threads = omp_get_max_threads();
-    ProgressBar progress(err, end_time, stderr_is_terminal && !options.quiet);
-    const auto start = std::chrono::steady_clock::now();
-    try {
-        // Slices only pace the progress bar; the steps taken are those of one advance_to().
-        constexpr int slices = 1000;
-        for (int slice = 1; slice <= slices; ++slice) {
-            run.advance_to(end_time * slice / slices);
-            progress.update(run.state().time, run.state().step);
-        }
-        run.check();
-    } catch (const NumericalFailure& failure) {
-        facts.failure = failure.what();
-    }
-    facts.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    progress.finish();
-
-    const RunSummary summary = summarize_run(scene, run, facts);
-    if (!summary.ok) err << "hmps: numerical failure: " << summary.message << "\n";
-    write_run_outputs(directory, run.timeseries(), summary);
-    if (!options.quiet)
-        out << summary_text(summary) << "  outputs in " << directory.string() << "\n";
-    return summary.ok ? exit_ok : exit_numerical_failure;
-}
+const std::string commands = "run, render, record, snapshot, keys, --help";
 
 } // namespace
 
 Command parse_command_line(const std::vector<std::string>& arguments) {
-    if (arguments.empty()) throw InputError("missing command; allowed: run, keys, --help");
+    if (arguments.empty()) throw InputError("missing command; allowed: " + commands);
     const std::string& first = arguments[0];
-    if (first == "--help" || first == "-h" || first == "help")
-        return Command{CommandKind::help, {}};
+    if (first == "--help" || first == "-h" || first == "help") return Command{};
     if (first == "keys") {
         if (arguments.size() > 1)
             throw InputError("keys: unexpected argument \"" + arguments[1] +
                              "\"; allowed: no arguments");
-        return Command{CommandKind::keys, {}};
+        Command command;
+        command.kind = CommandKind::keys;
+        return command;
     }
-    if (first == "run") return parse_run(arguments);
-    throw InputError("unknown command \"" + first + "\"; allowed: run, keys, --help");
-}
-
-std::string usage_text() {
-    return "hmps - Reissner-Mindlin shells by the Hamiltonian MPS particle method\n"
-           "\n"
-           "Usage:\n"
-           "  hmps run SCENE [options]   simulate a scene file (see `hmps run --help`)\n"
-           "  hmps keys                  print every scene key as a Markdown table\n"
-           "  hmps --help                this text\n"
-           "\n"
-           "Exit codes:\n"
-           "  0  success\n"
-           "  1  internal error (a bug or out of memory)\n"
-           "  2  bad input: scene file, --set override, command-line flag or output directory\n"
-           "  3  numerical failure detected during the run (outputs up to it are written)\n"
-           "\n"
-           "Scene files are TOML; scenes/README.md documents them.\n";
-}
-
-std::string run_usage_text() {
-    return "Usage: hmps run SCENE [--set KEY=VALUE]... [--until T] [--out DIR] [--threads N] "
-           "[--quiet]\n"
-           "\n"
-           "Simulates the scene file SCENE and writes its results.\n"
-           "\n"
-           "Options:\n"
-           "  --set KEY=VALUE  override one scene key before validation, e.g.\n"
-           "                   --set shell.spacing=0.5, --set model.rotations=finite,\n"
-           "                   --set constraint[0].type=pin, --set probe[1].at=[5,5].\n"
-           "                   VALUE is a TOML value (a bare word counts as a string);\n"
-           "                   index N == count appends an array entry. Repeatable.\n"
-           "  --until T        stop at simulated time T seconds (> 0) instead of\n"
-           "                   scene.duration\n"
-           "  --out DIR        output directory, created if missing (default out/<scene name>)\n"
-           "  --threads N      OpenMP threads (N >= 1; default: OpenMP's choice)\n"
-           "  --quiet          no progress bar, no summary on stdout\n"
-           "  --help           this text\n"
-           "\n"
-           "Outputs in DIR (each written completely or not at all):\n"
-           "  timeseries.csv   time, energies (kinetic_translational, kinetic_rotational,\n"
-           "                   membrane, shear, bending, total), energy_rel_error, linear and\n"
-           "                   angular momentum, max_rotation, and <probe>_ux/_uy/_uz per probe,\n"
-           "                   at t = 0 and every output.interval\n"
-           "  summary.json     status (\"ok\"/\"failed\") and message, sizes, dt, cost, energy\n"
-           "                   error, and per probe its master, final displacement, first\n"
-           "                   peak and half period\n"
-           "\n"
-           "Exit codes: 0 ok, 2 bad input, 3 numerical failure (outputs still written),\n"
-           "1 internal error. A progress bar is drawn on stderr when it is a terminal.\n";
+    for (CommandKind kind :
+         {CommandKind::run, CommandKind::render, CommandKind::record, CommandKind::snapshot})
+        if (first == command_name(kind)) return parse_command(kind, arguments);
+    throw InputError("unknown command \"" + first + "\"; allowed: " + commands);
 }
 
 int run_command_line(const std::vector<std::string>& arguments, std::ostream& out,
                      std::ostream& err, bool stderr_is_terminal) {
     try {
         const Command command = parse_command_line(arguments);
-        switch (command.kind) {
-        case CommandKind::help:
+        if (command.kind == CommandKind::help) {
             out << usage_text();
             return exit_ok;
-        case CommandKind::run_help:
-            out << run_usage_text();
-            return exit_ok;
-        case CommandKind::keys:
+        }
+        if (command.kind == CommandKind::keys) {
             out << keys_markdown();
             return exit_ok;
+        }
+        if (command.help) {
+            out << command_usage_text(command_name(command.kind));
+            return exit_ok;
+        }
+        const Console console{out, err, stderr_is_terminal && !command.options.quiet};
+        switch (command.kind) {
         case CommandKind::run:
-            return execute_run(command.run, out, err, stderr_is_terminal);
+            return execute_run(command.options, console);
+        case CommandKind::render:
+            return execute_render(command.options, console);
+        case CommandKind::record:
+            return execute_record(command.options, console);
+        case CommandKind::snapshot:
+            return execute_snapshot(command.options, console);
+        default:
+            break;
         }
     } catch (const InputError& error) {
         err << "hmps: error: " << error.what() << "\n";
         return exit_bad_input;
+    } catch (const render::RenderError& error) {
+        err << "hmps: error: cannot render: " << error.what() << "\n";
+        return exit_internal;
     }
     return exit_internal;
 }

@@ -1,4 +1,5 @@
-// The command line: `hmps run SCENE [options]`, `hmps keys`, `hmps --help`.
+// The command line: `hmps run|render|record|snapshot SCENE [options]`, `hmps keys`,
+// `hmps --help`, `hmps COMMAND --help`.
 #pragma once
 
 #include <optional>
@@ -15,26 +16,31 @@ enum ExitCode : int {
     exit_numerical_failure = 3
 };
 
-struct RunOptions {
+struct CommandOptions {
     std::string scene;
-    std::vector<std::string> overrides; // --set KEY=VALUE, in order
-    std::optional<double> until;        // s, > 0
-    std::optional<std::string> out;     // default out/<scene name>
-    std::optional<int> threads;         // >= 1
+    // --set KEY=VALUE, and the flags that stand for scene keys (--size for render.width and
+    // render.height, --fps, --time-scale), in command-line order: a later one wins.
+    std::vector<std::string> overrides;
+    std::optional<double> until;    // s, > 0
+    std::optional<std::string> out; // default out/<scene name>
+    std::optional<int> threads;     // >= 1
     bool quiet = false;
+    std::optional<std::string> vtk;     // --vtk DIR
+    std::optional<double> vtk_interval; // run: s, > 0; default output.interval's
+    std::optional<std::string> frames;  // render: --frames DIR
+    std::optional<std::string> output;  // record: the movie; snapshot: the image (-o FILE)
+    std::optional<double> time;         // snapshot: s, >= 0
 };
 
-enum class CommandKind { help, run_help, keys, run };
+enum class CommandKind { help, keys, run, render, record, snapshot };
 struct Command {
     CommandKind kind = CommandKind::help;
-    RunOptions run;
+    bool help = false; // `hmps COMMAND --help`
+    CommandOptions options;
 };
 
 // arguments without the program name. Throws InputError naming the flag and what it allows.
 Command parse_command_line(const std::vector<std::string>& arguments);
-
-std::string usage_text();     // hmps --help
-std::string run_usage_text(); // hmps run --help
 
 // Parses and executes; results on out, errors ("hmps: error: ...", one line) and the
 // progress bar (only when stderr_is_terminal) on err. Returns the exit code.

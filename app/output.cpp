@@ -80,9 +80,9 @@ std::string summary_json(const RunSummary& s) {
     return json.str();
 }
 
-void prepare_output_directory(const fs::path& directory) {
+void prepare_output_directory(const fs::path& directory, const std::string& flag) {
     const auto fail = [&](const std::string& what) {
-        throw InputError("--out " + directory.string() + ": " + what +
+        throw InputError(flag + " " + directory.string() + ": " + what +
                          "; allowed: a directory that can be created and written");
     };
     std::error_code error;

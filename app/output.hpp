@@ -15,8 +15,10 @@ namespace hmps {
 std::string timeseries_csv(const Timeseries& timeseries); // header row, %.10g values
 std::string summary_json(const RunSummary& summary);      // %.17g numbers, NaN/inf as null
 
-// Creates the directory and its parents; InputError when it cannot be created or written.
-void prepare_output_directory(const std::filesystem::path& directory);
+// Creates the directory and its parents; InputError, naming the flag that chose the directory,
+// when it cannot be created or written.
+void prepare_output_directory(const std::filesystem::path& directory,
+                              const std::string& flag = "--out");
 
 struct OutputFile {
     std::string name; // inside the directory

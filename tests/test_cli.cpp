@@ -58,13 +58,13 @@ TEST_CASE("run options are parsed in any order, in both --flag VALUE and --flag=
         parse_command_line({"run", "--until=2.5", "scene.toml", "--set", "shell.spacing=1", "--out",
                             "results", "--set=a.b=c", "--threads", "3", "--quiet"});
     REQUIRE(command.kind == CommandKind::run);
-    CHECK(command.run.scene == "scene.toml");
-    CHECK(command.run.overrides == std::vector<std::string>{"shell.spacing=1", "a.b=c"});
-    CHECK(command.run.until == 2.5);
-    CHECK(command.run.out == "results");
-    CHECK(command.run.threads == 3);
-    CHECK(command.run.quiet);
-    CHECK(parse_command_line({"run", "x.toml", "--help"}).kind == CommandKind::run_help);
+    CHECK(command.options.scene == "scene.toml");
+    CHECK(command.options.overrides == std::vector<std::string>{"shell.spacing=1", "a.b=c"});
+    CHECK(command.options.until == 2.5);
+    CHECK(command.options.out == "results");
+    CHECK(command.options.threads == 3);
+    CHECK(command.options.quiet);
+    CHECK(parse_command_line({"run", "x.toml", "--help"}).help);
     CHECK(parse_command_line({"--help"}).kind == CommandKind::help);
     CHECK(parse_command_line({"keys"}).kind == CommandKind::keys);
 }
@@ -86,7 +86,8 @@ TEST_CASE("bad flags name the flag and what it allows", "[cli][errors]") {
     CHECK_THAT(parse_error({"run", "s.toml", "--set"}), Contains("--set: missing value"));
     CHECK_THAT(parse_error({"run"}), Contains("missing SCENE"));
     CHECK_THAT(parse_error({"run", "a.toml", "b.toml"}), Contains("b.toml"));
-    CHECK_THAT(parse_error({"fly"}), Contains("fly") && Contains("allowed: run, keys"));
+    CHECK_THAT(parse_error({"fly"}),
+               Contains("fly") && Contains("allowed: run, render, record, snapshot, keys"));
     CHECK_THAT(parse_error({}), Contains("missing command"));
 }
 

@@ -1,0 +1,167 @@
+#include "commands.hpp"
+
+#include "errors.hpp"
+#include "movie_encoder.hpp"
+#include "number_format.hpp"
+#include "output.hpp"
+#include "png_frames.hpp"
+#include "recorder.hpp"
+#include "session.hpp"
+#include "summary.hpp"
+#include "vtk_output.hpp"
+
+#include <omp.h>
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+namespace hmps {
+namespace fs = std::filesystem;
+namespace {
+
+// Progress-bar updates for a run that takes no frames; the steps taken are the same.
+constexpr int progress_slices = 1000;
+
+void set_threads(const CommandOptions& options) {
+    if (options.threads) omp_set_num_threads(*options.threads);
+}
+
+// The commands that draw step the engine on one thread unless --threads says otherwise: the
+// software rasteriser and the encoder keep every core busy, and an OpenMP team waiting at its
+// barriers for a busy core made the cantilever's stepping 50 times slower (0.8 ms -> 47 ms a
+// frame), while one thread steps it in under 1 ms a frame.
+void set_drawing_threads(const CommandOptions& options) {
+    omp_set_num_threads(options.threads.value_or(1));
+}
+
+fs::path run_output_directory(const CommandOptions& options, const Session& session) {
+    const fs::path directory = options.out.value_or("out/" + session.scene().name);
+    prepare_output_directory(directory);
+    return directory;
+}
+
+std::unique_ptr<VtkSeries> vtk_series(const CommandOptions& options, const Session& session) {
+    if (!options.vtk) return nullptr;
+    prepare_output_directory(*options.vtk, "--vtk");
+    return std::make_unique<VtkSeries>(*options.vtk, session.scene().name);
+}
+
+// The parent directory of an -o FILE, created like an output directory.
+void prepare_parent_directory(const fs::path& file) {
+    prepare_output_directory(file.has_parent_path() ? file.parent_path() : fs::path("."), "-o");
+}
+
+// Runs the frame loop with a progress bar. A numerical failure ends it after the outputs up
+// to it were completed; the session keeps the failure for the summary, and only a loop that
+// ran to the end returns statistics.
+std::optional<RecordingStatistics> record(Session& session, const FrameSchedule& schedule,
+                                          const FrameOutputs& outputs, const Console& console) {
+    ProgressBar progress(console.err, session.end_time(), console.progress);
+    std::optional<RecordingStatistics> statistics;
+    try {
+        statistics = record_frames(session, schedule, session.end_time(), outputs, progress);
+    } catch (const NumericalFailure&) {
+    }
+    progress.finish();
+    return statistics;
+}
+
+// Writes timeseries.csv and summary.json, reports a failure and prints the summary, what was
+// recorded and the VTK series.
+int finish_run(const Session& session, const fs::path& directory, const CommandOptions& options,
+               const Console& console, const std::string& recorded, const VtkSeries* vtk) {
+    const RunSummary summary = session.summary();
+    if (!summary.ok) console.err << "hmps: numerical failure: " << summary.message << "\n";
+    session.write_run_outputs(directory);
+    if (options.quiet) return summary.ok ? exit_ok : exit_numerical_failure;
+    console.out << summary_text(summary) << recorded;
+    if (vtk)
+        console.out << "  " << vtk->files() << " VTK files and "
+                    << (vtk->directory() / vtk->collection_file()).string() << "\n";
+    console.out << "  outputs in " << directory.string() << "\n";
+    return summary.ok ? exit_ok : exit_numerical_failure;
+}
+
+std::string frames_text(const RecordingStatistics& statistics, const std::string& where) {
+    return "  " + std::to_string(statistics.frames) + " frames " + where + " in " +
+           format_number(statistics.wall_s, "%.3g") + " s (" +
+           format_number(static_cast<double>(statistics.frames) / statistics.wall_s, "%.3g") +
+           " frames/s)\n";
+}
+
+} // namespace
+
+int execute_run(const CommandOptions& options, const Console& console) {
+    set_threads(options);
+    Session session(options.scene, options.overrides, options.until);
+    const fs::path directory = run_output_directory(options, session);
+    const std::unique_ptr<VtkSeries> vtk = vtk_series(options, session);
+    const double end_time = session.end_time();
+    const FrameSchedule schedule =
+        vtk ? every(options.vtk_interval.value_or(session.run().settings().output_interval),
+                    end_time)
+            : every(end_time / progress_slices, end_time);
+    record(session, schedule, {nullptr, vtk.get()}, console);
+    return finish_run(session, directory, options, console, "", vtk.get());
+}
+
+int execute_render(const CommandOptions& options, const Console& console) {
+    set_drawing_threads(options);
+    Session session(options.scene, options.overrides, options.until);
+    const fs::path directory = run_output_directory(options, session);
+    prepare_output_directory(*options.frames, "--frames");
+    const std::unique_ptr<VtkSeries> vtk = vtk_series(options, session);
+    const RenderSettings& settings = session.scene().render;
+    PngFrames frames(*options.frames, settings.png_compression);
+    const auto statistics =
+        record(session, movie_frames(session.end_time(), settings.fps, settings.time_scale),
+               {&frames, vtk.get()}, console);
+    const std::string recorded =
+        statistics ? frames_text(*statistics, "in " + *options.frames) : "";
+    return finish_run(session, directory, options, console, recorded, vtk.get());
+}
+
+int execute_record(const CommandOptions& options, const Console& console) {
+    set_drawing_threads(options);
+    Session session(options.scene, options.overrides, options.until);
+    const fs::path directory = run_output_directory(options, session);
+    const std::unique_ptr<VtkSeries> vtk = vtk_series(options, session);
+    const RenderSettings& settings = session.scene().render;
+    prepare_parent_directory(*options.output);
+    // Started before the run, so a missing ffmpeg or an odd size stops it at once.
+    MovieEncoder movie(*options.output, settings.width, settings.height, settings.fps);
+    const FrameSchedule schedule =
+        movie_frames(session.end_time(), settings.fps, settings.time_scale);
+    const auto statistics = record(session, schedule, {&movie, vtk.get()}, console);
+    std::string recorded;
+    if (statistics)
+        recorded = frames_text(*statistics, "in " + *options.output) + "  movie " +
+                   format_number(static_cast<double>(statistics->frames) / settings.fps, "%.3g") +
+                   " s at " + format_number(settings.fps) + " fps of " +
+                   format_number(session.end_time()) + " s simulated; recording ran at " +
+                   format_number(session.end_time() / statistics->wall_s, "%.3g") +
+                   " x real time\n";
+    return finish_run(session, directory, options, console, recorded, vtk.get());
+}
+
+int execute_snapshot(const CommandOptions& options, const Console& console) {
+    set_drawing_threads(options);
+    const double time = *options.time;
+    // The snapshot time is the run's end time (it spaces the samples the overlay plots); at
+    // t = 0 nothing runs and the scene's duration serves.
+    Session session(options.scene, options.overrides,
+                    time > 0.0 ? std::optional<double>(time) : std::nullopt);
+    prepare_parent_directory(*options.output);
+    if (time > 0.0 && !record(session, every(time / progress_slices, time), {}, console)) {
+        console.err << "hmps: numerical failure: " << session.failure() << "\n";
+        return exit_numerical_failure;
+    }
+    write_png(*options.output, session.frame(), session.scene().render.png_compression);
+    if (!options.quiet)
+        console.out << session.scene().name << ": t = " << format_number(session.state().time)
+                    << " s (step " << session.state().step << ") in " << *options.output << "\n";
+    return exit_ok;
+}
+
+} // namespace hmps

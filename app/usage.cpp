@@ -1,0 +1,190 @@
+#include "usage.hpp"
+
+namespace hmps {
+namespace {
+
+const char* const common_options =
+    "  --set KEY=VALUE  override one scene key before validation, e.g.\n"
+    "                   --set shell.spacing=0.5, --set model.rotations=finite,\n"
+    "                   --set constraint[0].type=pin, --set probe[1].at=[5,5],\n"
+    "                   --set render.field=von_mises, --set camera.azimuth=30.\n"
+    "                   VALUE is a TOML value (a bare word counts as a string);\n"
+    "                   index N == count appends an array entry. Repeatable.\n";
+
+const char* const until_option =
+    "  --until T        stop at simulated time T seconds (> 0) instead of\n"
+    "                   scene.duration\n";
+
+const char* const out_option =
+    "  --out DIR        directory for timeseries.csv and summary.json, created if\n"
+    "                   missing (default out/<scene name>)\n";
+
+const char* const quiet_help_options = "  --quiet          no progress bar, no summary on stdout\n"
+                                       "  --help           this text\n";
+
+const char* const run_threads_option =
+    "  --threads N      OpenMP threads (N >= 1; default: OpenMP's choice); results are\n"
+    "                   bit-identical for any N\n";
+
+const char* const drawing_threads_option =
+    "  --threads N      OpenMP threads of the engine (N >= 1; default 1: drawing and\n"
+    "                   encoding use the other cores); results are bit-identical for\n"
+    "                   any N\n";
+
+const char* const frame_options =
+    "  --fps F          frames per second of movie time (render.fps, default 30)\n"
+    "  --time-scale S   simulated seconds per movie second (render.time_scale,\n"
+    "                   default 1): frames are taken every S/F simulated seconds\n"
+    "  --size WxH       frame size in pixels, 16..8192 each (render.width and\n"
+    "                   render.height, default 1280x720)\n"
+    "  --vtk DIR        also write DIR/<scene name>_NNNNNN.vtp per frame and the\n"
+    "                   time index DIR/<scene name>.pvd (ParaView)\n";
+
+const char* const frame_timing =
+    "Frame k shows the first state at or after simulated time k * S / F, for\n"
+    "k = 0, 1, ... up to the end time: the first frame is the initial state, and\n"
+    "one second of movie shows S simulated seconds (1:1 by default). The engine\n"
+    "takes as many steps as it needs between frames; the frames are encoded and\n"
+    "written on a second thread while it steps on. Colours, camera and what is drawn\n"
+    "come from the scene's [render] and [camera] tables (`hmps keys`).\n";
+
+const char* const run_outputs =
+    "  timeseries.csv   time, energies (kinetic_translational, kinetic_rotational,\n"
+    "                   membrane, shear, bending, total), energy_rel_error, linear and\n"
+    "                   angular momentum, max_rotation, and <probe>_ux/_uy/_uz per probe,\n"
+    "                   at t = 0 and every output.interval\n"
+    "  summary.json     status (\"ok\"/\"failed\") and message, sizes, dt, cost, energy\n"
+    "                   error, and per probe its master, final displacement, first\n"
+    "                   peak and half period\n";
+
+const char* const exit_codes =
+    "Exit codes: 0 ok, 2 bad input, 3 numerical failure (outputs up to it still\n"
+    "written), 1 internal error. A progress bar is drawn on stderr when it is a\n"
+    "terminal.\n";
+
+std::string run_usage() {
+    return std::string("Usage: hmps run SCENE [--set KEY=VALUE]... [--until T] [--out DIR] "
+                       "[--threads N]\n"
+                       "                  [--quiet] [--vtk DIR [--vtk-interval T]]\n"
+                       "\n"
+                       "Simulates the scene file SCENE and writes its results.\n"
+                       "\n"
+                       "Options:\n") +
+           common_options + until_option + out_option +
+           "  --vtk DIR        also write the shell as DIR/<scene name>_NNNNNN.vtp (VTK\n"
+           "                   PolyData: masters, surface triangles, director, displacement,\n"
+           "                   energy densities, von Mises stress, director angle) and the\n"
+           "                   time index DIR/<scene name>.pvd (ParaView)\n"
+           "  --vtk-interval T simulated seconds between VTK files (> 0; default the\n"
+           "                   timeseries interval, output.interval)\n" +
+           run_threads_option + quiet_help_options +
+           "\n"
+           "Outputs in DIR (each written completely or not at all):\n" +
+           run_outputs + "\n" + exit_codes;
+}
+
+std::string render_usage() {
+    return std::string("Usage: hmps render SCENE --frames DIR [--fps F] [--time-scale S] "
+                       "[--until T]\n"
+                       "                  [--size WxH] [--set KEY=VALUE]... [--out DIR] "
+                       "[--vtk DIR]\n"
+                       "                  [--threads N] [--quiet]\n"
+                       "\n"
+                       "Simulates the scene and writes one PNG per frame, DIR/frame_000000.png,\n"
+                       "DIR/frame_000001.png, ... (each written to a temporary name and renamed;\n"
+                       "frame files of an earlier, longer render into DIR are removed), plus\n"
+                       "timeseries.csv and summary.json as `hmps run` does.\n"
+                       "\n") +
+           frame_timing +
+           "\n"
+           "Options:\n"
+           "  --frames DIR     directory for the PNG frames, created if missing (required)\n" +
+           frame_options + common_options + until_option + out_option + drawing_threads_option +
+           quiet_help_options + "\n" + exit_codes;
+}
+
+std::string record_usage() {
+    return std::string("Usage: hmps record SCENE -o FILE.mp4|FILE.gif [--fps F] [--time-scale S] "
+                       "[--until T]\n"
+                       "                  [--size WxH] [--set KEY=VALUE]... [--out DIR] "
+                       "[--vtk DIR]\n"
+                       "                  [--threads N] [--quiet]\n"
+                       "\n"
+                       "Simulates the scene and records a movie, piping raw frames to ffmpeg\n"
+                       "(no frame is written to disk): .mp4 is H.264 (libx264, yuv420p, crf 20,\n"
+                       "preset veryfast) and needs an even width and height; .gif gets a palette\n"
+                       "made from the whole movie, so ffmpeg holds every frame until the end\n"
+                       "(W x H x 3 bytes a frame: 20 s at 1280x720 is 1.7 GB; keep GIFs small,\n"
+                       "e.g. --size 480x270). The movie is written to FILE.tmp and renamed\n"
+                       "onto FILE when ffmpeg finished cleanly, so a failed recording leaves an\n"
+                       "earlier movie untouched; after a numerical failure the movie up to it is\n"
+                       "kept. Also writes timeseries.csv and summary.json as `hmps run` does.\n"
+                       "ffmpeg is looked up on PATH; the environment variable HMPS_FFMPEG names\n"
+                       "another program.\n"
+                       "\n") +
+           frame_timing +
+           "For example --time-scale 5 plays 10 s of simulation in 2 s of movie.\n"
+           "\n"
+           "Options:\n"
+           "  -o, --output FILE  the movie, .mp4 or .gif (required); its directory is\n"
+           "                   created if missing\n" +
+           frame_options + common_options + until_option + out_option + drawing_threads_option +
+           quiet_help_options + "\n" + exit_codes;
+}
+
+std::string snapshot_usage() {
+    return std::string(
+               "Usage: hmps snapshot SCENE --time T -o FILE.png [--size WxH] "
+               "[--set KEY=VALUE]...\n"
+               "                  [--threads N] [--quiet]\n"
+               "\n"
+               "Simulates the scene to time T and writes one frame of that state as a\n"
+               "PNG (written to a temporary name and renamed). The [render] and\n"
+               "[camera] tables of the scene choose what is drawn and how.\n"
+               "\n"
+               "Options:\n"
+               "  --time T         simulated time of the picture (>= 0, required): the\n"
+               "                   first state at or after T\n"
+               "  -o, --output FILE  the image, a .png (required)\n"
+               "  --size WxH       image size in pixels, 16..8192 each (default 1280x720)\n") +
+           common_options + drawing_threads_option + quiet_help_options + "\n" +
+           "Exit codes: 0 ok, 2 bad input, 3 numerical failure before T (no image), 1\n"
+           "internal error.\n";
+}
+
+} // namespace
+
+std::string usage_text() {
+    return "hmps - Reissner-Mindlin shells by the Hamiltonian MPS particle method\n"
+           "\n"
+           "Usage:\n"
+           "  hmps run SCENE [options]       simulate a scene file: timeseries and summary\n"
+           "  hmps render SCENE --frames DIR [options]\n"
+           "                                 ... and write a PNG per frame\n"
+           "  hmps record SCENE -o FILE.mp4 [options]\n"
+           "                                 ... and record a movie (.mp4 or .gif, via ffmpeg)\n"
+           "  hmps snapshot SCENE --time T -o FILE.png [options]\n"
+           "                                 one picture of the state at time T\n"
+           "  hmps keys                      print every scene key as a Markdown table\n"
+           "  hmps --help                    this text; `hmps COMMAND --help` for each command\n"
+           "\n"
+           "run, render and record take --vtk DIR for VTK files (ParaView) of the shell.\n"
+           "\n"
+           "Exit codes:\n"
+           "  0  success\n"
+           "  1  internal error (a bug, out of memory, or no off-screen OpenGL context)\n"
+           "  2  bad input: scene file, --set override, command-line flag, output file or\n"
+           "     directory, missing or failing ffmpeg\n"
+           "  3  numerical failure detected during the run (outputs up to it are written)\n"
+           "\n"
+           "Scene files are TOML; scenes/README.md documents them.\n";
+}
+
+std::string command_usage_text(const std::string& command) {
+    if (command == "render") return render_usage();
+    if (command == "record") return record_usage();
+    if (command == "snapshot") return snapshot_usage();
+    return run_usage();
+}
+
+} // namespace hmps
