@@ -28,9 +28,9 @@ void set_threads(const CommandOptions& options) {
 }
 
 // The commands that draw step the engine on one thread unless --threads says otherwise: the
-// software rasteriser and the encoder keep every core busy, and an OpenMP team waiting at its
-// barriers for a busy core made the cantilever's stepping 50 times slower (0.8 ms -> 47 ms a
-// frame), while one thread steps it in under 1 ms a frame.
+// software rasteriser and ffmpeg keep both cores busy, and an OpenMP team waiting at its
+// barriers for a busy core steps slower than one thread (cantilever at 1280x720: 0.6 ms a
+// frame on one thread, 3.4 ms on two, 47 ms on two while other jobs ran).
 void set_drawing_threads(const CommandOptions& options) {
     omp_set_num_threads(options.threads.value_or(1));
 }

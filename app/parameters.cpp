@@ -311,9 +311,9 @@ const KeySpec scene_keys[] = {
      .min = at_least(1),
      .max = at_most(16),
      .description = "Multisampling per pixel (1 = off), up to the GL context's maximum (4 with "
-                    "Mesa's llvmpipe): smoother edges, but in software any multisampling about "
-                    "doubles the drawing time, too slow for a 1280x720 movie in real time; 4 "
-                    "suits stills."},
+                    "Mesa's llvmpipe). In software it about doubles the drawing time (1280x720: "
+                    "13 ms a frame at 1, 24 ms at 4), so 1 keeps movies well faster than real "
+                    "time; 4 suits stills."},
     {.path = "render.png_compression",
      .kind = ValueKind::integer,
      .unit = "-",
@@ -322,8 +322,8 @@ const KeySpec scene_keys[] = {
      .min = at_least(0),
      .max = at_most(9),
      .description = "Deflate level of PNG frames and snapshots. With stb's encoder levels 0 to 5 "
-                    "make the same file; 9 is about 15 % slower for a 4 % smaller one (1280x720 "
-                    "frame: 37 ms, 348 kB at 1; 44 ms, 335 kB at 9)."},
+                    "make the same file; 9 is about 20 % slower for a 4 % smaller one (1280x720 "
+                    "frame: 24 ms, 306 kB at 1; 29 ms, 293 kB at 9)."},
     {.path = "camera.azimuth",
      .unit = "deg",
      .presence = Presence::defaulted,
