@@ -43,11 +43,11 @@ const char* const frame_options =
 const char* const frame_timing =
     "Frame k shows the first state at or after simulated time k * S / F, for\n"
     "k = 0, 1, ... up to the end time: the first frame is the initial state, and\n"
-    "one second of movie shows S simulated seconds (1:1 by default; --time-scale 5\n"
-    "plays 10 s of simulation in 2 s). The engine takes as many steps as it needs\n"
-    "between frames; the frames are encoded and written on a second thread while\n"
-    "it steps on. Colours, camera and what is drawn come from the scene's [render]\n"
-    "and [camera] tables (`hmps keys`).\n";
+    "one second of movie shows S simulated seconds (1:1 by default;\n"
+    "--time-scale 5 plays 10 s of simulation in 2 s). The engine takes as many\n"
+    "steps as it needs between frames; the frames are encoded and written on a\n"
+    "second thread while it steps on. Colours, camera and what is drawn come from\n"
+    "the scene's [render] and [camera] tables (`hmps keys`).\n";
 
 const char* const run_outputs =
     "  timeseries.csv   time, energies (kinetic_translational, kinetic_rotational,\n"
