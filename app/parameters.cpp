@@ -303,6 +303,13 @@ const KeySpec scene_keys[] = {
      .default_value = "0.0",
      .min = at_least(0),
      .description = "Drawn length of the directors; 0 = half the spacing."},
+    {.path = "render.displacement_scale",
+     .unit = "-",
+     .presence = Presence::defaulted,
+     .default_value = "1.0",
+     .min = above(0),
+     .description = "Drawn displacements and director rotations are this many times the real "
+                    "ones (display only; colours, outputs and the physics stay true)."},
     {.path = "render.samples",
      .kind = ValueKind::integer,
      .unit = "-",

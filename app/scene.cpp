@@ -643,6 +643,7 @@ class SceneReader {
             draw.range_max = (*range)[1];
         }
         draw.director_length = keys_.number("render.director_length");
+        draw.displacement_scale = keys_.number("render.displacement_scale");
         draw.samples = static_cast<int>(keys_.integer("render.samples"));
     }
 

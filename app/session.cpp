@@ -152,6 +152,11 @@ render::Image Session::frame() {
     if (!renderer_) {
         context_ = render::make_osmesa_context();
         renderer_ = std::make_unique<render::Renderer>(*context_, settings.width, settings.height);
+        if (settings.draw.samples > renderer_->max_samples())
+            throw InputError(scene_.file +
+                             ": render.samples: " + std::to_string(settings.draw.samples) +
+                             " is more than this OpenGL supports; allowed: 1.." +
+                             std::to_string(renderer_->max_samples()));
     } else if (renderer_->width() != settings.width || renderer_->height() != settings.height) {
         renderer_->resize(settings.width, settings.height);
     }

@@ -33,8 +33,7 @@ ImguiLayer::ImguiLayer() {
     io.LogFilename = nullptr;
     // The device objects now, so that they exist before build_fonts() replaces the font
     // texture (their lazy creation in the first NewFrame() would make a second one and leak it).
-    if (!ImGui_ImplOpenGL3_Init("#version 330 core") ||
-        !ImGui_ImplOpenGL3_CreateDeviceObjects()) {
+    if (!ImGui_ImplOpenGL3_Init("#version 330 core") || !ImGui_ImplOpenGL3_CreateDeviceObjects()) {
         ImGui_ImplOpenGL3_Shutdown();
         ImGui::DestroyContext(context_);
         throw RenderError("Dear ImGui's OpenGL 3 backend did not initialise");

@@ -37,7 +37,7 @@ void plot(const char* id, const char* label, const std::vector<float>& values, c
 
 } // namespace
 
-float draw_overlay(const FrameInfo& info, float text_height) {
+float draw_overlay(const FrameInfo& info, float text_height, double displacement_scale) {
     const float t = text_height;
     ImGui::SetNextWindowPos(ImVec2(0.8f * t, 0.8f * t));
     const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoInputs |
@@ -54,6 +54,10 @@ float draw_overlay(const FrameInfo& info, float text_height) {
     std::snprintf(line, sizeof line, "t = %.4f s    step %lld    %.0f steps/s", info.time,
                   info.step, info.steps_per_second);
     ImGui::TextUnformatted(line);
+    if (displacement_scale != 1.0) {
+        std::snprintf(line, sizeof line, "displacements drawn x %g", displacement_scale);
+        ImGui::TextUnformatted(line);
+    }
     ImGui::Separator();
 
     if (ImGui::BeginTable("energies", 2, ImGuiTableFlags_SizingFixedFit)) {

@@ -9,6 +9,6 @@ namespace hmps::render {
 
 // Returns the panel's right edge (pixels from the frame's left edge; as laid out in the
 // previous frame, ImGui's panels size themselves a frame late).
-float draw_overlay(const FrameInfo& info, float text_height);
+float draw_overlay(const FrameInfo& info, float text_height, double displacement_scale);
 
 } // namespace hmps::render

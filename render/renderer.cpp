@@ -38,6 +38,8 @@ void check_options(const DrawOptions& options, int max_samples) {
     if (options.samples < 1 || options.samples > max_samples)
         throw RenderError("samples " + std::to_string(options.samples) + " is outside 1.." +
                           std::to_string(max_samples) + " (GL_MAX_SAMPLES of this context)");
+    if (!(std::isfinite(options.displacement_scale) && options.displacement_scale > 0))
+        throw RenderError("displacement_scale must be a positive factor (1 = true scale)");
     if (!finite_non_negative(options.director_length))
         throw RenderError("director_length must be 0 (half the spacing) or a length in m");
     if (!finite_non_negative(options.master_radius))
@@ -92,6 +94,7 @@ struct Renderer::Impl {
     }
 
     void colour_range(const DrawOptions& options, double& lo, double& hi) const;
+    const State& displayed(const Model& model, const State& state, double scale);
     FrameBand lay_out_text(const DrawOptions& options, const FrameInfo* info, double lo, double hi);
     void build_sprites(const Model& model, const State& state, const DrawOptions& options,
                        const FrameInfo* info);
@@ -110,6 +113,7 @@ struct Renderer::Impl {
     ImguiLayer imgui;
     // Reused from frame to frame.
     std::vector<double> field_values;
+    State exaggerated; // positions and directors only, for displacement_scale != 1
     std::vector<Sprite> master_sprites, marker_sprites, slave_sprites;
     std::vector<std::uint8_t> staging;
     bool overlay_laid_out = false;
@@ -130,6 +134,28 @@ void Renderer::Impl::colour_range(const DrawOptions& options, double& lo, double
     }
 }
 
+// The state as drawn: X + s (r - X) and normalize(D + s (d - D)).
+const State& Renderer::Impl::displayed(const Model& model, const State& state, double scale) {
+    if (scale == 1.0) return state;
+    exaggerated.position.resize(state.position.size());
+    exaggerated.director.resize(state.director.size());
+    for (int i = 0; i < model.masters; ++i) {
+        double d[3], length = 0;
+        for (int k = 0; k < 3; ++k) {
+            const int c = 3 * i + k;
+            const double X = model.reference_position[c], D = model.reference_director[c];
+            exaggerated.position[c] = X + scale * (state.position[c] - X);
+            d[k] = D + scale * (state.director[c] - D);
+            length += d[k] * d[k];
+        }
+        length = std::sqrt(length);
+        for (int k = 0; k < 3; ++k)
+            exaggerated.director[3 * i + k] =
+                length > 0 ? d[k] / length : model.reference_director[3 * i + k];
+    }
+    return exaggerated;
+}
+
 // Starts the ImGui frame and lays out the colour bar and the overlay panel; ImGui draws them
 // once the scene is resolved. Returns the band of the frame they leave to the shell.
 FrameBand Renderer::Impl::lay_out_text(const DrawOptions& options, const FrameInfo* info, double lo,
@@ -144,7 +170,9 @@ FrameBand Renderer::Impl::lay_out_text(const DrawOptions& options, const FrameIn
             band.right = draw_colour_bar({*options.colour_field, lo, hi}, width, height,
                                          imgui.text_height(), light) /
                          width;
-        if (panel) band.left = draw_overlay(*info, imgui.text_height()) / width;
+        if (panel)
+            band.left =
+                draw_overlay(*info, imgui.text_height(), options.displacement_scale) / width;
     };
     // ImGui sizes a new panel from its first frame and only shows it from the second.
     if (panel && !overlay_laid_out) {
@@ -260,6 +288,10 @@ void Renderer::resize(int width, int height) {
     impl_->width = width, impl_->height = height;
 }
 
+int Renderer::max_samples() const {
+    return impl_->max_samples;
+}
+
 int Renderer::width() const {
     return impl_->width;
 }
@@ -291,10 +323,11 @@ void Renderer::draw(const Model& model, const State& state, const DrawOptions& o
     // frames the shell.
     const bool text = (options.colour_bar && options.colour_field) || (options.overlay && overlay);
     const FrameBand band = text ? m.lay_out_text(options, overlay, lo, hi) : FrameBand{};
-    const Bounds framing = framing_bounds(model, state);
+    const State& drawn = m.displayed(model, state, options.displacement_scale);
+    const Bounds framing = framing_bounds(model, drawn);
     const ViewTransform transform =
         view_transform(camera, framing, static_cast<double>(m.width) / m.height, band);
-    m.draw_scene(model, state, options, overlay, framing, transform, lo, hi);
+    m.draw_scene(model, drawn, options, overlay, framing, transform, lo, hi);
     if (text) m.imgui.end_frame();
     m.targets.read_back(image, m.staging);
 }

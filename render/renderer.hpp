@@ -26,14 +26,14 @@ enum class Projection { perspective, orthographic };
 struct Camera {
     // Orbit about the target (degrees; elevation from the x-y plane, azimuth from +x about +z).
     double azimuth = -60.0, elevation = 30.0;
-    double distance = 0.0;            // m; 0 = fit the shell's bounding box in view
-    bool auto_target = true;          // target = centre of framing_bounds() in camera_math.hpp:
-                                      // the reference box grown for the deformation
-    double target[3] = {0, 0, 0};     // m, used when !auto_target
-    bool look_at = false;             // use position/target/up instead of the orbit
-    double position[3] = {0, 0, 10};  // m
+    double distance = 0.0;           // m; 0 = fit the shell's bounding box in view
+    bool auto_target = true;         // target = centre of framing_bounds() in camera_math.hpp:
+                                     // the reference box grown for the deformation
+    double target[3] = {0, 0, 0};    // m, used when !auto_target
+    bool look_at = false;            // use position/target/up instead of the orbit
+    double position[3] = {0, 0, 10}; // m
     double up[3] = {0, 0, 1};
-    double field_of_view = 35.0;      // degrees, vertical (perspective)
+    double field_of_view = 35.0; // degrees, vertical (perspective)
     Projection projection = Projection::perspective;
 };
 
@@ -46,12 +46,15 @@ struct DrawOptions {
     bool ground = true;    // ground grid below the shell
     bool markers = true;   // clamped/pinned masters and probes marked
     bool colour_bar = true;
-    bool overlay = true;   // Dear ImGui panel (needs a FrameInfo)
+    bool overlay = true;               // Dear ImGui panel (needs a FrameInfo)
     std::optional<Field> colour_field; // none: plain surface colour
-    bool automatic_range = true;       // else [range_min, range_max]; a fixed range does not flicker
+    bool automatic_range = true; // else [range_min, range_max]; a fixed range does not flicker
     double range_min = 0.0, range_max = 1.0;
-    double director_length = 0.0;      // m; 0 = half the spacing of the drawn directors
-    double master_radius = 0.0;        // m; 0 = a fifth of the spacing
+    double director_length = 0.0; // m; 0 = half the spacing of the drawn directors
+    // Drawn displacements and director rotations are this many times the real ones, so a
+    // millimetre vibration of a 10 m plate can be seen. Display only; colours stay true.
+    double displacement_scale = 1.0;
+    double master_radius = 0.0; // m; 0 = a fifth of the spacing
     Color background{1.0f, 1.0f, 1.0f};
     Color surface_colour{0.70f, 0.75f, 0.85f};
     Color master_colour{0.25f, 0.28f, 0.36f};
@@ -60,7 +63,7 @@ struct DrawOptions {
     Color clamp_colour{0.85f, 0.12f, 0.10f}; // markers of clamped masters
     Color pin_colour{1.00f, 0.55f, 0.00f};   // of pinned masters
     Color probe_colour{0.80f, 0.10f, 0.80f}; // of FrameInfo::probe_masters, drawn larger
-    int samples = 4;                   // multisampling, 1 (off) .. GL_MAX_SAMPLES (4 on llvmpipe)
+    int samples = 4; // multisampling, 1 (off) .. GL_MAX_SAMPLES (4 on llvmpipe)
 };
 
 // What the overlay shows; spans stay valid during draw().
@@ -71,10 +74,10 @@ struct FrameInfo {
     Energies energies;
     double energy_error = 0.0; // relative
     double steps_per_second = 0.0;
-    std::vector<int> probe_masters;            // marked in the image
-    std::vector<float> probe_history_time;     // for the live plot
-    std::vector<float> probe_history_uz;       // first probe's vertical displacement
-    std::vector<float> energy_error_history;   // relative energy error at the same times
+    std::vector<int> probe_masters;          // marked in the image
+    std::vector<float> probe_history_time;   // for the live plot
+    std::vector<float> probe_history_uz;     // first probe's vertical displacement
+    std::vector<float> energy_error_history; // relative energy error at the same times
 };
 
 class Renderer {
@@ -88,6 +91,9 @@ class Renderer {
     void resize(int width, int height); // 16..8192 per side; throws RenderError
     int width() const;
     int height() const;
+
+    // Largest DrawOptions::samples this context supports (GL_MAX_SAMPLES).
+    int max_samples() const;
 
     // Draws and reads back one frame (top row first). Throws RenderError for options, a camera
     // or a state it cannot draw (array sizes that do not match the model, indices out of range).

@@ -277,6 +277,34 @@ TEST_CASE("the frame follows the state: a plate bent further rises higher", "[re
     CHECK(high.y0 < low.y0 - 10); // the tip's row, counted from the top
 }
 
+TEST_CASE("displacement_scale draws a small bend as large as a real large one", "[render]") {
+    const Model model = test::render_cantilever_model();
+    Renderer renderer(test::shared_render_context(), width, height);
+    Camera camera;
+    camera.auto_target = false;
+    camera.target[0] = 5, camera.target[1] = 5, camera.target[2] = 5;
+    camera.distance = 45;
+    // Positions scale exactly with the factor; the bent shape is u_z = c x^2.
+    DrawOptions exaggerated = surface_only();
+    exaggerated.displacement_scale = 10;
+    const Image small_scaled = renderer.draw(model, test::bent_cantilever_state(model, 0.01),
+                                             exaggerated, camera, nullptr);
+    const Image large = renderer.draw(model, test::bent_cantilever_state(model, 0.1),
+                                      surface_only(), camera, nullptr);
+    const Image small = renderer.draw(model, test::bent_cantilever_state(model, 0.01),
+                                      surface_only(), camera, nullptr);
+    const PixelBox a = box_of(small_scaled, [](Rgb c) { return !is_background(c); });
+    const PixelBox b = box_of(large, [](Rgb c) { return !is_background(c); });
+    const PixelBox c = box_of(small, [](Rgb c) { return !is_background(c); });
+    CHECK(std::abs(a.y0 - b.y0) <= 2); // the tip's row matches the truly large bend
+    CHECK(c.y0 > a.y0 + 10);           // and unscaled the small bend stays low
+    exaggerated.displacement_scale = 0;
+    CHECK_THAT(render_error([&] {
+                   renderer.draw(model, make_rest_state(model), exaggerated, camera, nullptr);
+               }),
+               Catch::Matchers::Contains("displacement_scale"));
+}
+
 TEST_CASE("the overlay panel is drawn from a FrameInfo", "[render]") {
     const Model model = test::render_cantilever_model();
     const State state = test::bent_cantilever_state(model, 0.05);
