@@ -1,6 +1,6 @@
 // The command line: flag parsing in-process, then the hmps executable end to end (exit codes,
 // one-line errors, outputs, all-or-nothing writes). Runs use a coarse cantilever to stay fast.
-#include "app_test_support.hpp"
+#include "cli_test_support.hpp"
 
 #include "app/cli.hpp"
 #include "app/errors.hpp"
@@ -16,26 +16,6 @@ using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 
 namespace {
-
-const std::string cantilever_path = std::string(HMPS_SOURCE_DIR) + "/scenes/cantilever.toml";
-
-std::string parse_error(const std::vector<std::string>& arguments) {
-    try {
-        parse_command_line(arguments);
-    } catch (const InputError& error) {
-        return error.what();
-    }
-    FAIL("no InputError");
-    return "";
-}
-
-// One line on stderr, starting "hmps: error: ".
-void check_one_line_error(const CommandResult& result) {
-    INFO(result.err);
-    CHECK(result.exit_code == 2);
-    CHECK_THAT(result.err, StartsWith("hmps: error: "));
-    CHECK(std::count(result.err.begin(), result.err.end(), '\n') == 1);
-}
 
 std::vector<std::string> csv_header(const std::string& csv) {
     std::vector<std::string> columns;

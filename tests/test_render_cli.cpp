@@ -1,7 +1,7 @@
 // `hmps render` and `hmps snapshot` end to end, and their flags in-process: frame counts and
 // times, valid PNGs of the requested size, run outputs beside the frames, and one-line errors
 // for bad render options. Runs use a coarse cantilever and small frames to stay fast.
-#include "app_test_support.hpp"
+#include "cli_test_support.hpp"
 
 #include "app/cli.hpp"
 #include "app/errors.hpp"
@@ -16,25 +16,6 @@ using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 
 namespace {
-
-const std::string cantilever_path = std::string(HMPS_SOURCE_DIR) + "/scenes/cantilever.toml";
-
-std::string parse_error(const std::vector<std::string>& arguments) {
-    try {
-        parse_command_line(arguments);
-    } catch (const InputError& error) {
-        return error.what();
-    }
-    FAIL("no InputError");
-    return "";
-}
-
-void check_one_line_error(const CommandResult& result) {
-    INFO(result.err);
-    CHECK(result.exit_code == 2);
-    CHECK_THAT(result.err, StartsWith("hmps: error: "));
-    CHECK(std::count(result.err.begin(), result.err.end(), '\n') == 1);
-}
 
 render::Image read_png(const std::string& path) {
     const std::string bytes = read_text(path);
