@@ -30,11 +30,7 @@ DirectorLines::DirectorLines()
       view_projection_location_(uniform_location(program_, "view_projection")),
       colour_location_(uniform_location(program_, "line_colour")),
       vertex_array_(GlKind::vertex_array) {
-    glBindVertexArray(vertex_array_.id());
-    glBindBuffer(GL_ARRAY_BUFFER, buffer_.id());
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-    glBindVertexArray(0);
+    bind_position_attribute(vertex_array_, buffer_);
 }
 
 int director_stride(double spacing_pixels, double min_gap_pixels) {

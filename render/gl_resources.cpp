@@ -149,4 +149,12 @@ GLint uniform_location(const GlHandle& program, const char* name) {
     return location;
 }
 
+void bind_position_attribute(const GlHandle& vertex_array, const StreamingBuffer& buffer) {
+    glBindVertexArray(vertex_array.id());
+    glBindBuffer(GL_ARRAY_BUFFER, buffer.id());
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glBindVertexArray(0);
+}
+
 } // namespace hmps::render

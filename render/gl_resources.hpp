@@ -43,6 +43,9 @@ class StreamingBuffer {
     std::size_t capacity_ = 0;
 };
 
+// Makes attribute 0 of the vertex array read tightly packed 3-float positions from the buffer.
+void bind_position_attribute(const GlHandle& vertex_array, const StreamingBuffer& buffer);
+
 // Compiles and links a vertex and a fragment shader; throws RenderError naming the program
 // and quoting the first line of the compiler's log.
 GlHandle link_program(const char* name, const char* vertex_source, const char* fragment_source);

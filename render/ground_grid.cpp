@@ -76,11 +76,7 @@ GroundGrid::GroundGrid()
       softness_location_(uniform_location(program_, "softness")),
       line_colour_location_(uniform_location(program_, "line_colour")),
       vertex_array_(GlKind::vertex_array) {
-    glBindVertexArray(vertex_array_.id());
-    glBindBuffer(GL_ARRAY_BUFFER, buffer_.id());
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-    glBindVertexArray(0);
+    bind_position_attribute(vertex_array_, buffer_);
 }
 
 void GroundGrid::draw(const Bounds& framing, const Bounds& shell, const glm::dvec3& eye,
