@@ -102,4 +102,21 @@ inline Eigen::VectorXd squared_frequencies(const Model& model) {
         .eigenvalues();
 }
 
+// Zero-energy modes of the free linearised system: how many squared frequencies lie below
+// 1e-10 of the largest, and the first one above them relative to the largest (the gap).
+struct ZeroModes {
+    int count = 0;
+    double next = 0.0;
+};
+
+inline ZeroModes zero_modes(const Model& model) {
+    const Eigen::VectorXd w2 = squared_frequencies(model);
+    const double largest = w2.maxCoeff();
+    ZeroModes modes;
+    for (double v : w2)
+        modes.count += std::fabs(v) < 1e-10 * largest ? 1 : 0;
+    modes.next = w2[modes.count] / largest;
+    return modes;
+}
+
 } // namespace hmps::test

@@ -22,14 +22,10 @@ Model curved_model(const ShellGeometry& geometry, Rotations rotations = Rotation
     return build_model(geometry, settings);
 }
 
-int zero_modes(const Model& model) {
-    const Eigen::VectorXd w2 = squared_frequencies(model);
-    int count = 0;
-    for (double v : w2)
-        count += std::fabs(v) < 1e-10 * w2.maxCoeff();
-    // and nothing soft just above them
-    CHECK(w2[count] > 1e-8 * w2.maxCoeff());
-    return count;
+int zero_mode_count(const Model& model) {
+    const ZeroModes modes = zero_modes(model);
+    CHECK(modes.next > 1e-8); // and nothing soft just above them
+    return modes.count;
 }
 
 } // namespace
@@ -79,11 +75,11 @@ TEST_CASE("curved shells are strain-free and stay at rest", "[geometry][curved]"
 
 TEST_CASE("free curved shells have exactly the 6 rigid zero modes",
           "[geometry][curved][zero-modes]") {
-    CHECK(zero_modes(curved_model(make_cylinder({1.0, 1.0, 1.2, 0.125}))) == 6);
-    CHECK(zero_modes(curved_model(make_cylinder({0.5, 1.0, 2 * pi, 0.125}))) == 6);
-    CHECK(zero_modes(curved_model(make_sphere_cap({1.0, 18 * pi / 180, pi / 2, 2 * pi, 0.2}))) ==
-          6);
-    CHECK(zero_modes(curved_model(make_sphere_cap({1.0, 0.0, 1.0, 2 * pi, 0.15}))) == 6);
+    CHECK(zero_mode_count(curved_model(make_cylinder({1.0, 1.0, 1.2, 0.125}))) == 6);
+    CHECK(zero_mode_count(curved_model(make_cylinder({0.5, 1.0, 2 * pi, 0.125}))) == 6);
+    CHECK(zero_mode_count(
+              curved_model(make_sphere_cap({1.0, 18 * pi / 180, pi / 2, 2 * pi, 0.2}))) == 6);
+    CHECK(zero_mode_count(curved_model(make_sphere_cap({1.0, 0.0, 1.0, 2 * pi, 0.15}))) == 6);
 }
 
 TEST_CASE("a quarter hemisphere with a hole spans its angles", "[geometry][curved]") {

@@ -53,13 +53,6 @@ GradientError gradient_error(const Model& model, const State& state) {
     return {error_f / largest_f, error_g / largest_g};
 }
 
-int count_below(const Eigen::VectorXd& values, double threshold) {
-    int count = 0;
-    for (double v : values)
-        count += std::fabs(v) < threshold ? 1 : 0;
-    return count;
-}
-
 } // namespace
 
 TEST_CASE("forces and director forces are the exact gradients of U", "[forces]") {
@@ -101,11 +94,10 @@ TEST_CASE("a free 8x8 plate has exactly the 6 rigid zero modes", "[forces][zero-
     spec.size_x = spec.size_y = 7 * 0.125; // 8 x 8 masters
     const Model model = plate_model(spec);
     REQUIRE(model.masters == 64);
-    const Eigen::VectorXd w2 = squared_frequencies(model);
-    const double largest = w2.maxCoeff();
-    CHECK(count_below(w2, 1e-10 * largest) == 6);
+    const ZeroModes modes = zero_modes(model);
+    CHECK(modes.count == 6);
     // The first elastic mode is far above round-off: no soft spurious modes either.
-    CHECK(w2[6] > 1e-6 * largest);
+    CHECK(modes.next > 1e-6);
 }
 
 TEST_CASE("a periodic 8x8 patch has exactly the 3 translational zero modes",
@@ -115,10 +107,9 @@ TEST_CASE("a periodic 8x8 patch has exactly the 3 translational zero modes",
     spec.periodic = true;
     const Model model = plate_model(spec);
     REQUIRE(model.masters == 64);
-    const Eigen::VectorXd w2 = squared_frequencies(model);
-    const double largest = w2.maxCoeff();
-    CHECK(count_below(w2, 1e-10 * largest) == 3);
-    CHECK(w2[3] > 1e-6 * largest);
+    const ZeroModes modes = zero_modes(model);
+    CHECK(modes.count == 3);
+    CHECK(modes.next > 1e-6);
 }
 
 TEST_CASE("an affine deformation gives the exact uniform membrane strain at every slave",

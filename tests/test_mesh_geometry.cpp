@@ -52,12 +52,9 @@ TEST_CASE("a mesh gets area-weighted unit normals and its triangles as faces", "
 
 TEST_CASE("a triangle mesh has exactly the 6 rigid zero modes", "[geometry][mesh][zero-modes]") {
     const Model model = thin_model(triangulated_plate(8, 0.125));
-    const Eigen::VectorXd w2 = squared_frequencies(model);
-    int zero = 0;
-    for (double v : w2)
-        zero += std::fabs(v) < 1e-10 * w2.maxCoeff();
-    CHECK(zero == 6);
-    CHECK(w2[6] > 1e-8 * w2.maxCoeff());
+    const ZeroModes modes = zero_modes(model);
+    CHECK(modes.count == 6);
+    CHECK(modes.next > 1e-8);
 }
 
 TEST_CASE("bad meshes are rejected with the triangle or vertex named", "[geometry][mesh]") {
