@@ -12,6 +12,7 @@ namespace hmps {
 Energies energies(const Model& model, const State& state) {
     Energies e;
     e.external_work = state.external_work;
+    e.dissipated = state.dissipated;
     for (int i = 0; i < model.masters; ++i) {
         e.kinetic_translational +=
             0.5 * model.mass[i] * vec3::dot(&state.velocity[3 * i], &state.velocity[3 * i]);

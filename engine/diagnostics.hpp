@@ -8,12 +8,14 @@ namespace hmps {
 struct Energies {
     double kinetic_translational = 0, kinetic_rotational = 0;
     double membrane = 0, shear = 0, bending = 0;
-    double external_work = 0; // done by the loads since t = 0
+    double contact = 0;       // penalty potential of obstacle and self-contact
+    double external_work = 0; // done by the loads and prescribed motion since t = 0
+    double dissipated = 0;    // removed by damping and friction since t = 0
     double kinetic() const { return kinetic_translational + kinetic_rotational; }
     double strain() const { return membrane + shear + bending; }
-    double total() const { return kinetic() + strain(); }
-    // Conserved with or without loads: total() - external_work.
-    double balance() const { return total() - external_work; }
+    double total() const { return kinetic() + strain() + contact; }
+    // Conserved whatever the scene declares: total() - external_work + dissipated.
+    double balance() const { return total() - external_work + dissipated; }
 };
 Energies energies(const Model& model, const State& state);
 

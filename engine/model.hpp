@@ -2,9 +2,13 @@
 // their weights, masses, material, supports). Flat arrays, indexed by master or slave.
 #pragma once
 
+#include "contact.hpp"
+#include "damping.hpp"
 #include "geometry.hpp"
 #include "loads.hpp"
 #include "partial_supports.hpp"
+#include "prescribed_motion.hpp"
+#include "self_contact.hpp"
 
 #include <vector>
 
@@ -29,6 +33,11 @@ struct ModelSettings {
     std::vector<Support> support;      // per master; empty means all free
     std::vector<LoadSpec> loads;
     std::vector<PartialSupportSpec> partial_supports;
+    std::vector<PrescribedMotionSpec> prescribed;
+    DampingSettings damping;
+    std::vector<Obstacle> obstacles;
+    ContactSettings contact;
+    SelfContactSettings self_contact;
 };
 
 struct Model {

@@ -19,7 +19,8 @@ struct State {
 
     std::vector<double> force;          // 3 per master: -dU/dr plus external loads
     std::vector<double> external_force; // 3 per master, only with loads
-    double external_work = 0.0;         // J done by the loads since t = 0
+    double external_work = 0.0;         // J done by the loads and prescribed motion since t = 0
+    double dissipated = 0.0;            // J removed by damping and friction since t = 0
     std::vector<double> director_force; // 3 per master: -dU/dd
     std::vector<double> slave_energy;   // 3 per slave: membrane, shear, bending (J)
     std::vector<double> slave_work;     // 15 per slave: dU/d(g1, g2, h1, h2) and director term
