@@ -82,6 +82,63 @@ TEST_CASE("free curved shells have exactly the 6 rigid zero modes",
     CHECK(zero_mode_count(curved_model(make_sphere_cap({1.0, 0.0, 1.0, 2 * pi, 0.15}))) == 6);
 }
 
+TEST_CASE("a hemisphere spun by more than 180 degrees about a tilted axis stays rigid",
+          "[geometry][curved][conservation]") {
+    // Stiff enough that the centrifugal strain rho w^2 R^2 / E is 1e-5: the body moves
+    // rigidly up to the small elastic response to it (it precesses, as a free top spun off its
+    // symmetry axis does), and angular momentum is exact up to round-off.
+    ModelSettings settings;
+    settings.thickness = 0.05;
+    settings.material = {1.0e8, 0.3, 1000.0};
+    settings.rotations = Rotations::finite;
+    const Model model =
+        build_model(make_sphere_cap({1.0, 18 * pi / 180, pi / 2, 2 * pi, 0.25}), settings);
+    State state = make_rest_state(model);
+    const double rate = 1.0; // rad/s
+    const double omega[3] = {rate / std::sqrt(6.0), rate / std::sqrt(6.0), 2 * rate / std::sqrt(6.0)};
+    const double center[3] = {0, 0, 0};
+    set_rigid_spin(model, state, omega, center);
+    const Momenta before = momenta(model, state);
+    const double kinetic = energies(model, state).kinetic();
+    const double dt = 0.9 * stable_time_step(model);
+    double peak_strain = 0;
+    while (state.time * rate < 1.1 * pi) {
+        step(model, state, dt);
+        peak_strain = std::max(peak_strain, energies(model, state).strain());
+    }
+    const double centrifugal = 1000.0 * rate * rate / 1.0e8;
+    CHECK(peak_strain < 20 * centrifugal * kinetic);
+    const Momenta after = momenta(model, state);
+    const double scale = std::sqrt(before.angular[0] * before.angular[0] +
+                                   before.angular[1] * before.angular[1] +
+                                   before.angular[2] * before.angular[2]);
+    const double change[3] = {after.angular[0] - before.angular[0],
+                              after.angular[1] - before.angular[1],
+                              after.angular[2] - before.angular[2]};
+    CHECK(std::sqrt(change[0] * change[0] + change[1] * change[1] + change[2] * change[2]) <
+          1e-12 * scale);
+    // Rigid: every distance between masters, and every angle between directors, as at rest.
+    double stretch = 0, turn = 0;
+    for (int i = 0; i < model.masters; ++i)
+        for (int j = 0; j < i; ++j) {
+            const auto distance = [&](const std::vector<double>& x) {
+                return std::hypot(x[3 * i] - x[3 * j], x[3 * i + 1] - x[3 * j + 1],
+                                  x[3 * i + 2] - x[3 * j + 2]);
+            };
+            const auto cosine = [&](const std::vector<double>& d) {
+                return d[3 * i] * d[3 * j] + d[3 * i + 1] * d[3 * j + 1] + d[3 * i + 2] * d[3 * j + 2];
+            };
+            stretch = std::max(stretch, std::fabs(distance(state.position) -
+                                                  distance(model.reference_position)));
+            turn = std::max(turn, std::fabs(cosine(state.director) -
+                                            cosine(model.reference_director)));
+        }
+    // The open rim yields to the centrifugal load by bending, which is softer than the
+    // membrane stretch rho w^2 R^3 / E = 1e-5 m; both stay below 0.1 % of the radius.
+    CHECK(stretch < 1e-3); // m, on a radius of 1 m
+    CHECK(turn < 2e-3);
+}
+
 TEST_CASE("a quarter hemisphere with a hole spans its angles", "[geometry][curved]") {
     const ShellGeometry g = make_sphere_cap({10.0, 18 * pi / 180, pi / 2, pi / 2, 1.0});
     double lowest_polar = pi, highest_polar = 0, widest_azimuth = 0;
