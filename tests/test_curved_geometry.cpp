@@ -91,8 +91,9 @@ TEST_CASE("a hemisphere spun by more than 180 degrees about a tilted axis stays 
     settings.thickness = 0.05;
     settings.material = {1.0e8, 0.3, 1000.0};
     settings.rotations = Rotations::finite;
+    settings.rotary_inertia_scaling = true; // h < spacing, as scenes do automatically
     const Model model =
-        build_model(make_sphere_cap({1.0, 18 * pi / 180, pi / 2, 2 * pi, 0.25}), settings);
+        build_model(make_sphere_cap({1.0, 18 * pi / 180, pi / 2, 2 * pi, 0.35}), settings);
     State state = make_rest_state(model);
     const double rate = 1.0; // rad/s
     const double omega[3] = {rate / std::sqrt(6.0), rate / std::sqrt(6.0), 2 * rate / std::sqrt(6.0)};
