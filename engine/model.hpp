@@ -87,6 +87,8 @@ struct Model {
     // and follower pressure.
     std::vector<int> surface_triangles;
 
+    std::vector<Obstacle> obstacles; // as given in the settings
+
     double total_area() const;
     double total_mass() const;
 };

@@ -48,8 +48,39 @@ Bounds current_bounds(const State& state) {
     return bounds_of(state.position);
 }
 
+Bounds obstacle_bounds(const Obstacle& obstacle, const glm::dvec3& shell_centre) {
+    const glm::dvec3 centre = vec(obstacle.center), axis = vec(obstacle.axis);
+    glm::dvec3 half(0.0);
+    switch (obstacle.kind) {
+    case ObstacleKind::plane: {
+        const double length = glm::length(axis);
+        if (!(length > 0)) return {centre, centre};
+        const glm::dvec3 normal = axis / length;
+        const glm::dvec3 foot = shell_centre - glm::dot(shell_centre - centre, normal) * normal;
+        return {foot, foot};
+    }
+    case ObstacleKind::sphere:
+        half = glm::dvec3(obstacle.radius);
+        break;
+    case ObstacleKind::box:
+        half = vec(obstacle.half_extent);
+        break;
+    case ObstacleKind::cylinder: {
+        const double length = glm::length(axis);
+        const glm::dvec3 a = length > 0 ? axis / length : glm::dvec3(0.0);
+        // Along each world axis: the end caps' offset plus the caps' own radius there.
+        for (int k = 0; k < 3; ++k)
+            half[k] = std::fabs(a[k]) * obstacle.half_extent[0] +
+                      obstacle.radius * std::sqrt(std::max(0.0, 1.0 - a[k] * a[k]));
+        break;
+    }
+    }
+    return {centre - half, centre + half};
+}
+
 Bounds framing_bounds(const Model& model, const State& state) {
-    Bounds box = reference_bounds(model);
+    const Bounds reference = reference_bounds(model);
+    Bounds box = reference;
     // The spacing keeps a one-master model from framing a single point.
     const double largest = box.largest_extent();
     const double margin = std::max(deformation_margin * largest, model.spacing);
@@ -62,6 +93,11 @@ Bounds framing_bounds(const Model& model, const State& state) {
     const Bounds now = current_bounds(state);
     box.lo = glm::min(box.lo, now.lo);
     box.hi = glm::max(box.hi, now.hi);
+    for (const Obstacle& obstacle : model.obstacles) {
+        const Bounds seen = obstacle_bounds(obstacle, reference.centre());
+        box.lo = glm::min(box.lo, seen.lo);
+        box.hi = glm::max(box.hi, seen.hi);
+    }
     return box;
 }
 

@@ -23,9 +23,15 @@ Bounds current_bounds(const State& state);
 // ground stay still while the shell moves less than this.
 inline constexpr double deformation_margin = 0.15;
 
+// The box of an obstacle. A plane has none: it stands for its foot point under the shell's
+// centre, so that the framed box reaches down to a floor (or across to a wall).
+Bounds obstacle_bounds(const Obstacle& obstacle, const glm::dvec3& shell_centre);
+
 // The box the automatic camera frames and the ground lies under: the reference box grown for
 // the deformation, united with the current box so that a shell deforming further stays in
-// view.
+// view, and with the model's obstacles. Only the current box changes from frame to frame, and
+// continuously, so a movie's camera glides rather than jumps; a shell that falls onto an
+// obstacle (a drape over a sphere onto a floor) moves inside a box that holds still.
 Bounds framing_bounds(const Model& model, const State& state);
 
 struct ViewTransform {

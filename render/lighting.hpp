@@ -15,7 +15,8 @@ vec3 to_linear(vec3 c) { return c * c; }
 vec3 to_display(vec3 c) { return sqrt(c); }
 
 // n: unit normal facing the viewer, to_eye: unit vector to the eye, both in view space.
-vec3 shade(vec3 albedo, vec3 n, vec3 to_eye) {
+// highlight: strength of the key light's specular highlight, 0 for a matte surface.
+vec3 shade_with(vec3 albedo, vec3 n, vec3 to_eye, float highlight) {
     const vec3 key_direction = normalize(vec3(-0.55, 0.35, 0.75));
     const vec3 fill_direction = normalize(vec3(0.75, -0.15, 0.45));
     vec3 base = to_linear(albedo);
@@ -27,8 +28,10 @@ vec3 shade(vec3 albedo, vec3 n, vec3 to_eye) {
     float h = max(dot(n, normalize(key_direction + to_eye)), 0.0);
     h *= h; h *= h; h *= h; h *= h; h *= h;
     vec3 light = ambient + key * vec3(0.95, 0.92, 0.86) + fill * vec3(0.22, 0.24, 0.28);
-    return to_display(base * light + vec3(0.25 * h));
+    return to_display(base * light + vec3(highlight * h));
 }
+
+vec3 shade(vec3 albedo, vec3 n, vec3 to_eye) { return shade_with(albedo, n, to_eye, 0.25); }
 )";
 
 } // namespace hmps::render

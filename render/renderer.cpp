@@ -6,6 +6,7 @@
 #include "gl.hpp"
 #include "ground_grid.hpp"
 #include "imgui_layer.hpp"
+#include "obstacle_meshes.hpp"
 #include "overlay.hpp"
 #include "point_sprites.hpp"
 #include "render_targets.hpp"
@@ -85,6 +86,20 @@ glm::vec3 position_of(const State& state, int i) {
     return {state.position[3 * i], state.position[3 * i + 1], state.position[3 * i + 2]};
 }
 
+// Of the reference surface triangles.
+double longest_edge(const Model& model) {
+    const std::vector<double>& X = model.reference_position;
+    double longest = 0;
+    for (std::size_t t = 0; t + 2 < model.surface_triangles.size(); t += 3)
+        for (int e = 0; e < 3; ++e) {
+            const int a = model.surface_triangles[t + e];
+            const int b = model.surface_triangles[t + (e + 1) % 3];
+            longest = std::max(longest, std::hypot(X[3 * a] - X[3 * b], X[3 * a + 1] - X[3 * b + 1],
+                                                   X[3 * a + 2] - X[3 * b + 2]));
+        }
+    return longest;
+}
+
 } // namespace
 
 struct Renderer::Impl {
@@ -110,11 +125,13 @@ struct Renderer::Impl {
     PointSprites sprites;
     DirectorLines directors;
     GroundGrid ground;
+    ObstacleMeshes obstacles;
     ImguiLayer imgui;
     // Reused from frame to frame.
     std::vector<double> field_values;
     State exaggerated; // positions and directors only, for displacement_scale != 1
     std::vector<Sprite> master_sprites, marker_sprites, slave_sprites;
+    std::vector<GroundPlane> planes; // of the plane obstacles
     std::vector<std::uint8_t> staging;
     bool overlay_laid_out = false;
 };
@@ -242,6 +259,12 @@ void Renderer::Impl::draw_scene(const Model& model, const State& state, const Dr
         colouring.plain = options.surface_colour;
         surface.draw(model, state, colouring, view);
     }
+    planes.clear();
+    for (const Obstacle& obstacle : model.obstacles)
+        if (obstacle.kind == ObstacleKind::plane) planes.push_back(ground_on(obstacle, framing));
+    if (options.obstacles && !model.obstacles.empty())
+        obstacles.draw(model.obstacles, depth_push(model.obstacles, longest_edge(model)), planes,
+                       options.obstacle_colour, background, transform.eye, view);
 
     // Pixel sizes are tuned on 720-line frames and scale with the height.
     const float frame_scale = static_cast<float>(height) / 720.0f;
@@ -263,8 +286,11 @@ void Renderer::Impl::draw_scene(const Model& model, const State& state, const Dr
         directors.draw(model, state, stride, length, options.director_colour,
                        std::max(1.0f, frame_scale), view);
     }
-    if (options.ground)
-        ground.draw(framing, current_bounds(state), transform.eye, background, view);
+    if (options.ground && planes.empty())
+        ground.draw(ground_below(framing), state, transform.eye, background, false, view);
+    else if (options.ground)
+        for (const GroundPlane& plane : planes)
+            ground.draw(plane, state, transform.eye, background, options.obstacles, view);
     targets.resolve();
 }
 

@@ -43,7 +43,8 @@ struct DrawOptions {
     bool slaves = false;   // slaves as small points at bond midpoints
     bool directors = true; // line from each master along its director (on a lattice finer
                            // than ~10 pixels, from every n-th master along each direction)
-    bool ground = true;    // ground grid below the shell
+    bool ground = true;    // ground grid below the shell, or on the plane obstacles
+    bool obstacles = true; // the model's contact obstacles, matte in obstacle_colour
     bool markers = true;   // clamped/pinned masters and probes marked
     bool colour_bar = true;
     bool overlay = true;               // Dear ImGui panel (needs a FrameInfo)
@@ -57,6 +58,7 @@ struct DrawOptions {
     double master_radius = 0.0; // m; 0 = a fifth of the spacing
     Color background{1.0f, 1.0f, 1.0f};
     Color surface_colour{0.70f, 0.75f, 0.85f};
+    Color obstacle_colour{0.50f, 0.53f, 0.58f}; // a neutral slate: not on the colour map
     Color master_colour{0.25f, 0.28f, 0.36f};
     Color slave_colour{0.45f, 0.45f, 0.48f};
     Color director_colour{0.09f, 0.11f, 0.18f};
