@@ -18,9 +18,8 @@ class OffscreenContext {
   public:
     virtual ~OffscreenContext() = default;
     virtual void make_current() = 0;
-    virtual std::string gl_version() const = 0; // GL_VERSION of the current context
-    virtual std::string
-    gl_renderer() const = 0; // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
+    virtual std::string gl_version() const = 0;  // GL_VERSION of the current context
+    virtual std::string gl_renderer() const = 0; // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
 };
 
 // An OpenGL 3.3+ core-profile context through OSMesa, current on return. The default
