@@ -6,10 +6,13 @@
 #include "render/renderer.hpp"
 #include "test_render_support.hpp"
 
+#include "engine/curved_geometry.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 using namespace hmps;
 using namespace hmps::render;
@@ -324,6 +327,104 @@ TEST_CASE("the overlay panel is drawn from a FrameInfo", "[render]") {
     CHECK_FALSE(is_background(test::pixel(with, 20, 20)));
     options.overlay = false;
     CHECK(renderer.draw(model, state, options, camera, &info).rgb == without.rgb);
+}
+
+namespace {
+
+Model curved_model(const ShellGeometry& geometry) {
+    ModelSettings settings;
+    settings.thickness = 0.01;
+    settings.material = {1.0e6, 0.3, 1000.0};
+    settings.rotations = Rotations::finite;
+    return build_model(geometry, settings);
+}
+
+// Mean luminance (0..255) of the pixels that are not background, and how many there are.
+std::pair<double, int> shell_luminance(const Image& image) {
+    double sum = 0;
+    int count = 0;
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x)
+            if (const Rgb c = test::pixel(image, x, y); !is_background(c)) {
+                sum += 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b;
+                ++count;
+            }
+    return {count > 0 ? sum / count : 0.0, count};
+}
+
+} // namespace
+
+TEST_CASE("a hemisphere is lit on its outside and on its inside", "[render]") {
+    SphereSpec spec;
+    spec.radius = 1.0, spec.spacing = 0.08;
+    const Model model = curved_model(make_sphere_cap(spec));
+    const State state = make_rest_state(model);
+    Renderer renderer(test::shared_render_context(), width, height);
+    Camera camera;
+    camera.elevation = 40; // onto the dome: its outside
+    const auto [outside, outside_pixels] =
+        shell_luminance(renderer.draw(model, state, surface_only(), camera, nullptr));
+    camera.elevation = -40; // up through the opening: its inside
+    const auto [inside, inside_pixels] =
+        shell_luminance(renderer.draw(model, state, surface_only(), camera, nullptr));
+    INFO("outside: " << outside_pixels << " pixels, luminance " << outside);
+    INFO("inside: " << inside_pixels << " pixels, luminance " << inside);
+    CHECK(outside_pixels > width * height / 10);
+    CHECK(inside_pixels > width * height / 10);
+    // The plain colour (luminance 190) under the camera's lights, not a black back face.
+    CHECK(outside > 120);
+    CHECK(inside > 120);
+}
+
+TEST_CASE("a full cylinder is closed across its seam", "[render]") {
+    CylinderSpec spec;
+    spec.radius = 0.5, spec.length = 2.0, spec.angle = 2 * std::numbers::pi, spec.spacing = 0.1;
+    const Model model = curved_model(make_cylinder(spec));
+    const State state = make_rest_state(model);
+    Renderer renderer(test::shared_render_context(), width, height);
+    DrawOptions options = surface_only();
+    options.samples = 1;
+    Camera camera;
+    camera.azimuth = 0, camera.elevation = 0; // down the axis into the tube
+    const Image image = renderer.draw(model, state, options, camera, nullptr);
+    const ViewTransform view =
+        view_transform(camera, framing_bounds(model, state), static_cast<double>(width) / height);
+    // The seam runs along the top (phi = 0). Looking into the tube, the top of its inner wall
+    // lies between the tops of the near and the far end; an open seam would show the sky there.
+    const glm::dvec2 near_top = to_pixel(view, {2.0, 0.0, 0.5}, width, height);
+    const glm::dvec2 far_top = to_pixel(view, {0.0, 0.0, 0.5}, width, height);
+    REQUIRE(far_top.y - near_top.y > 20);
+    int gaps = 0;
+    for (int y = static_cast<int>(near_top.y) + 2; y < static_cast<int>(far_top.y) - 2; ++y)
+        for (int x = width / 2 - 3; x <= width / 2 + 3; ++x)
+            gaps += is_background(test::pixel(image, x, y));
+    CHECK(gaps == 0);
+
+    // The same tube cut open along its seam: the faces that wrap from phi just under 2 pi
+    // (y < 0) onto the masters at phi = 0 (y = 0, top) dropped.
+    Model cut = model;
+    const auto y_of = [&](int i) { return model.reference_position[3 * i + 1]; };
+    const auto z_of = [&](int i) { return model.reference_position[3 * i + 2]; };
+    std::vector<int> kept;
+    for (std::size_t t = 0; t < model.surface_triangles.size(); t += 3) {
+        bool on_seam = false, before_seam = false;
+        for (int c = 0; c < 3; ++c) {
+            const int i = model.surface_triangles[t + c];
+            on_seam = on_seam || (y_of(i) == 0.0 && z_of(i) > 0);
+            before_seam = before_seam || (y_of(i) < 0 && z_of(i) > 0);
+        }
+        if (!(on_seam && before_seam))
+            kept.insert(kept.end(), model.surface_triangles.begin() + t,
+                        model.surface_triangles.begin() + t + 3);
+    }
+    REQUIRE(kept.size() < model.surface_triangles.size());
+    cut.surface_triangles = kept;
+    const Image open = renderer.draw(cut, state, options, camera, nullptr);
+    int sky = 0;
+    for (int y = static_cast<int>(near_top.y) + 2; y < static_cast<int>(far_top.y) - 2; ++y)
+        for (int x = width / 2 - 3; x <= width / 2 + 3; ++x)
+            sky += is_background(test::pixel(open, x, y));
+    CHECK(sky > 20);
 }
 
 TEST_CASE("sizes, options and states the renderer cannot honour are refused", "[render]") {
