@@ -67,9 +67,7 @@ std::string join(const std::vector<PathSegment>& segments, std::size_t first, bo
 }
 
 const KeyTable* array_key_table(std::string_view name) {
-    for (const KeyTable* table : {&constraint_key_table(), &probe_key_table()})
-        if (table->array == name) return table;
-    return nullptr;
+    return entry_key_table(name);
 }
 
 std::string unknown_key_message(const KeyTable& table, std::string_view path,

@@ -22,11 +22,17 @@ constexpr Limit at_most(double value) {
     return {value, true};
 }
 
-constexpr std::string_view geometry_choices[] = {"rectangle"};
+constexpr std::string_view geometry_choices[] = {"rectangle", "cylinder", "sphere_cap",
+                                                 "hemisphere", "mesh"};
 constexpr std::string_view rotation_choices[] = {"small", "finite"};
 constexpr std::string_view initial_choices[] = {"rest", "cantilever_mode", "uniform", "spin",
                                                 "random"};
-constexpr std::string_view support_choices[] = {"clamp", "pin", "free"};
+constexpr std::string_view support_choices[] = {"clamp",     "pin",      "free",
+                                                "symmetry", "diaphragm", "prescribed"};
+constexpr std::string_view hold_choices[] = {"pin", "clamp"};
+constexpr std::string_view load_choices[] = {"gravity", "surface", "pressure",
+                                             "point",   "line",    "moment"};
+constexpr std::string_view obstacle_choices[] = {"plane", "sphere", "box", "cylinder"};
 constexpr std::string_view edge_choices[] = {"x-", "x+", "y-", "y+"};
 constexpr std::string_view field_choices[] = {"none",
                                               "displacement",
@@ -49,26 +55,131 @@ const KeySpec scene_keys[] = {
      .presence = Presence::defaulted,
      .default_value = "10.0",
      .min = above(0),
+     .rule = "not with scene.static = true",
      .description = "Simulated time (`--until` replaces it for one run)."},
+    {.path = "scene.static",
+     .kind = ValueKind::boolean,
+     .presence = Presence::defaulted,
+     .default_value = "false",
+     .description = "`true`: `hmps run` solves for static equilibrium by dynamic relaxation "
+                    "(the loads' ramps run to their end first) instead of running in time."},
+    {.path = "static.tolerance",
+     .unit = "-",
+     .presence = Presence::defaulted,
+     .default_value = "1e-6",
+     .min = above(0),
+     .max = below(1),
+     .rule = "only with scene.static = true",
+     .description = "Converged when the out-of-balance force is below this fraction of the "
+                    "applied load (of the internal force without loads)."},
+    {.path = "static.max_iterations",
+     .kind = ValueKind::integer,
+     .unit = "steps",
+     .presence = Presence::defaulted,
+     .default_value = "1000000",
+     .min = at_least(1),
+     .rule = "only with scene.static = true",
+     .description = "Relaxation steps before the solve counts as not converged (exit 3)."},
     {.path = "shell.geometry",
      .kind = ValueKind::choice,
      .presence = Presence::defaulted,
      .default_value = "\"rectangle\"",
      .choices = geometry_choices,
-     .description = "Reference mid-surface: a flat plate on [0, size_x] x [0, size_y] at z = 0, "
-                    "normal +z."},
+     .description = "Reference mid-surface: `rectangle` a flat plate on [0, size_x] x "
+                    "[0, size_y] at z = 0, normal +z; `cylinder` X = (x, R sin phi, R cos phi), "
+                    "x in [0, length], phi in [-angle/2, angle/2] from +z, outward normal; "
+                    "`sphere_cap` and `hemisphere` a cap about +z, polar angle in [hole, extent] "
+                    "(hemisphere: extent 90), azimuth in [0, azimuth] from +x, outward normal; "
+                    "`mesh` a triangle mesh from an OBJ file. Each other shell key belongs to "
+                    "some geometries; giving it with another is an error."},
     {.path = "shell.size",
      .kind = ValueKind::vec2,
      .unit = "m",
      .min = above(0),
+     .only_for = "rectangle",
      .description = "Plate side lengths `[size_x, size_y]`."},
+    {.path = "shell.radius",
+     .unit = "m",
+     .min = above(0),
+     .only_for = "cylinder,sphere_cap,hemisphere",
+     .description = "Radius of the cylinder or sphere."},
+    {.path = "shell.length",
+     .unit = "m",
+     .min = above(0),
+     .only_for = "cylinder",
+     .description = "Length of the cylinder along x."},
+    {.path = "shell.angle",
+     .unit = "deg",
+     .presence = Presence::defaulted,
+     .default_value = "360.0",
+     .min = above(0),
+     .max = at_most(360),
+     .only_for = "cylinder",
+     .description = "Arc of the cylinder, centred on +z; 360 closes it."},
+    {.path = "shell.extent",
+     .unit = "deg",
+     .min = above(0),
+     .max = below(180),
+     .only_for = "sphere_cap",
+     .description = "Polar angle of the cap's rim from the pole (+z)."},
+    {.path = "shell.hole",
+     .unit = "deg",
+     .presence = Presence::defaulted,
+     .default_value = "0.0",
+     .min = at_least(0),
+     .rule = "below the extent",
+     .only_for = "sphere_cap,hemisphere",
+     .description = "Polar angle of a hole about the pole; 0 = none."},
+    {.path = "shell.azimuth",
+     .unit = "deg",
+     .presence = Presence::defaulted,
+     .default_value = "360.0",
+     .min = above(0),
+     .max = at_most(360),
+     .rule = "below 360 only with a hole",
+     .only_for = "sphere_cap,hemisphere",
+     .description = "Azimuthal extent from +x about +z; 90 is a quarter model."},
+    {.path = "shell.file",
+     .kind = ValueKind::string,
+     .rule = "an OBJ file (v and f lines), relative to the scene file's directory",
+     .only_for = "mesh",
+     .description = "Triangle mesh: vertices become masters, faces (polygons are split into "
+                    "triangles) are counter-clockwise about the intended normal."},
+    {.path = "shell.scale",
+     .unit = "-",
+     .presence = Presence::defaulted,
+     .default_value = "1.0",
+     .min = above(0),
+     .only_for = "mesh",
+     .description = "Factor from the file's coordinates to metres."},
     {.path = "shell.spacing",
      .unit = "m",
      .min = above(0),
-     .rule = "<= min(shell.size)",
+     .rule = "<= min(shell.size) for rectangles",
+     .only_for = "rectangle,cylinder,sphere_cap,hemisphere",
      .description = "Requested master spacing; rounded to the nearest spacing that divides "
-                    "each side (the summary reports the actual one)."},
+                    "each side (the summary reports the actual one). A mesh's spacing is its "
+                    "shortest edge."},
     {.path = "shell.thickness", .unit = "m", .min = above(0), .description = "Shell thickness h."},
+    {.path = "shell.translate",
+     .kind = ValueKind::vec3,
+     .unit = "m",
+     .presence = Presence::defaulted,
+     .default_value = "[0.0, 0.0, 0.0]",
+     .description = "Rigid placement after building: X -> R X + translate."},
+    {.path = "shell.rotate_axis",
+     .kind = ValueKind::vec3,
+     .unit = "-",
+     .presence = Presence::defaulted,
+     .default_value = "[0.0, 0.0, 1.0]",
+     .rule = "non-zero",
+     .description = "Axis of the placement rotation R (through the origin, applied before "
+                    "the translation)."},
+    {.path = "shell.rotate_angle",
+     .unit = "deg",
+     .presence = Presence::defaulted,
+     .default_value = "0.0",
+     .description = "Angle of the placement rotation R about `rotate_axis` (right-handed)."},
     {.path = "material.young", .unit = "Pa", .min = above(0), .description = "Young's modulus E."},
     {.path = "material.poisson",
      .unit = "-",
@@ -82,7 +193,7 @@ const KeySpec scene_keys[] = {
     {.path = "model.rotations",
      .kind = ValueKind::choice,
      .presence = Presence::defaulted,
-     .default_value = "\"small\"",
+     .default_value = "\"finite\"",
      .choices = rotation_choices,
      .description = "Director kinematics: `small` is the seed's theta model, valid while "
                     "|theta| stays below `model.theta_max`; `finite` keeps directors on the unit "
@@ -96,11 +207,12 @@ const KeySpec scene_keys[] = {
      .description = "Largest |theta| the small-rotation model accepts; passing it stops the run "
                     "as a numerical failure."},
     {.path = "model.rotary_inertia_scaling",
-     .kind = ValueKind::boolean,
+     .kind = ValueKind::automatic_boolean,
      .presence = Presence::defaulted,
-     .default_value = "false",
+     .default_value = "\"auto\"",
      .description = "Rotary inertia rho A max(h^3/12, h dx^2/12) instead of rho A h^3/12, so "
-                    "rotation no longer limits the time step of thin shells (h < dx)."},
+                    "rotation no longer limits the time step of thin shells; `\"auto\"` "
+                    "turns it on when h < dx (the actual spacing). The summary says which."},
     {.path = "time.safety",
      .unit = "-",
      .presence = Presence::defaulted,
@@ -115,8 +227,10 @@ const KeySpec scene_keys[] = {
      .default_value = "0.05",
      .min = above(0),
      .max = at_most(10),
-     .description = "Drift of the total energy, as a fraction of the initial total energy, "
-                    "that counts as numerical failure."},
+     .description = "Drift of the energy balance (kinetic + strain + contact - external work "
+                    "+ dissipated), as a fraction of the largest of the initial total energy "
+                    "and the external and dissipated work so far, that counts as numerical "
+                    "failure."},
     {.path = "checks.interval",
      .kind = ValueKind::integer,
      .unit = "steps",
@@ -125,6 +239,60 @@ const KeySpec scene_keys[] = {
      .min = at_least(1),
      .description = "Steps between health checks (non-finite values, rotation bound, energy "
                     "drift); every output sample is checked too."},
+    {.path = "damping.mass",
+     .unit = "1/s",
+     .presence = Presence::defaulted,
+     .default_value = "0.0",
+     .min = at_least(0),
+     .description = "Mass-proportional damping (air drag): dv/dt = -mass v, likewise for the "
+                    "director rates."},
+    {.path = "damping.strain_rate",
+     .unit = "s",
+     .presence = Presence::defaulted,
+     .default_value = "0.0",
+     .min = at_least(0),
+     .description = "Kelvin-Voigt retardation time: viscous resultants strain_rate x the "
+                    "elastic ones of the strain rates (rigid motion is undamped)."},
+    {.path = "contact.stiffness",
+     .unit = "N/m^3",
+     .presence = Presence::derived,
+     .default_value = "automatic (engine)",
+     .min = above(0),
+     .rule = "only with an [[obstacle]] or self_contact.enabled",
+     .description = "Penalty: normal force per reference area and metre of penetration."},
+    {.path = "contact.friction",
+     .unit = "-",
+     .presence = Presence::defaulted,
+     .default_value = "0.0",
+     .min = at_least(0),
+     .rule = "only with an [[obstacle]] or self_contact.enabled",
+     .description = "Coulomb friction coefficient."},
+    {.path = "contact.distance",
+     .unit = "m",
+     .presence = Presence::derived,
+     .default_value = "h/2",
+     .min = above(0),
+     .rule = "only with an [[obstacle]] or self_contact.enabled",
+     .description = "Skin between the mid-surface and an obstacle."},
+    {.path = "self_contact.enabled",
+     .kind = ValueKind::boolean,
+     .presence = Presence::defaulted,
+     .default_value = "false",
+     .description = "Masters closer than `distance` that are not stencil neighbours repel."},
+    {.path = "self_contact.distance",
+     .unit = "m",
+     .presence = Presence::defaulted,
+     .default_value = "0.0",
+     .min = at_least(0),
+     .rule = "only with self_contact.enabled = true",
+     .description = "Self-contact distance; 0 = automatic from h and the spacing."},
+    {.path = "self_contact.stiffness",
+     .unit = "N/m^3",
+     .presence = Presence::defaulted,
+     .default_value = "0.0",
+     .min = at_least(0),
+     .rule = "only with self_contact.enabled = true",
+     .description = "Self-contact penalty per reference area; 0 = `contact.stiffness`."},
     {.path = "output.interval",
      .unit = "s",
      .presence = Presence::defaulted,
@@ -387,34 +555,244 @@ const KeySpec scene_keys[] = {
                     "foreshortening."},
 };
 
+// The selection of masters, shared by [[constraint]] and the concentrated [[load]] types.
+constexpr std::string_view selection_rule = "exactly one of `edge`, `box`, `plane`, `at`";
+constexpr KeySpec edge_key{
+    .path = "edge",
+    .kind = ValueKind::choice,
+    .presence = Presence::alternative,
+    .choices = edge_choices,
+    .rule = "rectangles only; exactly one of `edge`, `box`, `plane`, `at`",
+    .description = "Side of the plate: `x-` is x = 0, `x+` is x = size_x, `y-` is y = 0, "
+                   "`y+` is y = size_y."};
+constexpr KeySpec box_key{
+    .path = "box",
+    .kind = ValueKind::table,
+    .presence = Presence::alternative,
+    .rule = selection_rule,
+    .description = "The masters whose reference position lies in [min, max], bounds included "
+                   "(corners given as [x, y] take any z)."};
+constexpr KeySpec box_min_key{.path = "box.min",
+                              .kind = ValueKind::point,
+                              .unit = "m",
+                              .rule = "<= box.max; as many components as box.max",
+                              .description = "Lower corner in reference coordinates."};
+constexpr KeySpec box_max_key{.path = "box.max",
+                              .kind = ValueKind::point,
+                              .unit = "m",
+                              .description = "Upper corner in reference coordinates."};
+constexpr KeySpec plane_key{
+    .path = "plane",
+    .kind = ValueKind::table,
+    .presence = Presence::alternative,
+    .rule = selection_rule,
+    .description = "The masters within 1e-6 x the model size + 1e-3 x the spacing of a plane "
+                   "through the reference positions."};
+constexpr KeySpec plane_point_key{.path = "plane.point",
+                                  .kind = ValueKind::vec3,
+                                  .unit = "m",
+                                  .description = "A point on the plane."};
+constexpr KeySpec plane_normal_key{.path = "plane.normal",
+                                   .kind = ValueKind::vec3,
+                                   .unit = "-",
+                                   .rule = "non-zero",
+                                   .description = "Normal of the plane."};
+constexpr KeySpec at_key{.path = "at",
+                         .kind = ValueKind::point,
+                         .unit = "m",
+                         .presence = Presence::alternative,
+                         .rule = "[x, y] on rectangles only; exactly one of `edge`, `box`, "
+                                 "`plane`, `at`",
+                         .description = "The one master nearest to this reference point "
+                                        "([x, y]: z = 0)."};
+
+constexpr KeySpec only_for(KeySpec spec, std::string_view variants) {
+    spec.only_for = variants;
+    return spec;
+}
+
+constexpr std::string_view concentrated = "point,line,moment";
+
 const KeySpec constraint_keys[] = {
     {.path = "type",
      .kind = ValueKind::choice,
      .choices = support_choices,
      .description = "`clamp` fixes position and director, `pin` fixes the position only, `free` "
-                    "releases masters an earlier entry fixed."},
-    {.path = "edge",
-     .kind = ValueKind::choice,
-     .presence = Presence::alternative,
-     .choices = edge_choices,
-     .rule = "exactly one of `edge`, `box`",
-     .description = "Side of the plate: `x-` is x = 0, `x+` is x = size_x, `y-` is y = 0, "
-                    "`y+` is y = size_y."},
-    {.path = "box",
+                    "releases masters an earlier entry fixed; `symmetry` holds u.n = 0 and keeps "
+                    "the director in the plane (normal n); `diaphragm` holds the displacement "
+                    "perpendicular to n (rigid in its plane); `prescribed` moves the masters "
+                    "with a given velocity."},
+    edge_key,
+    box_key,
+    box_min_key,
+    box_max_key,
+    plane_key,
+    plane_point_key,
+    plane_normal_key,
+    at_key,
+    {.path = "normal",
+     .kind = ValueKind::vec3,
+     .unit = "-",
+     .presence = Presence::derived,
+     .default_value = "plane.normal",
+     .rule = "non-zero; required unless the selection is a plane",
+     .only_for = "symmetry,diaphragm",
+     .description = "Normal n of the symmetry plane or of the diaphragm."},
+    {.path = "velocity",
+     .kind = ValueKind::vec3,
+     .unit = "m/s",
+     .only_for = "prescribed",
+     .description = "Velocity of the selected masters once the ramp is complete."},
+    {.path = "ramp",
      .kind = ValueKind::table,
-     .presence = Presence::alternative,
-     .rule = "exactly one of `edge`, `box`",
-     .description = "The masters whose reference (x, y) lies in [min, max], bounds included, "
-                    "any z."},
-    {.path = "box.min",
-     .kind = ValueKind::vec2,
+     .presence = Presence::defaulted,
+     .default_value = "{start = 0, duration = 0}",
+     .only_for = "prescribed",
+     .description = "The velocity factor: 0 before `start`, rising linearly to 1 over "
+                    "`duration` (0 = at once)."},
+    {.path = "ramp.start",
+     .unit = "s",
+     .presence = Presence::defaulted,
+     .default_value = "0.0",
+     .min = at_least(0),
+     .only_for = "prescribed",
+     .description = "Time the ramp begins."},
+    {.path = "ramp.duration",
+     .unit = "s",
+     .presence = Presence::defaulted,
+     .default_value = "0.0",
+     .min = at_least(0),
+     .only_for = "prescribed",
+     .description = "Time the ramp takes to reach 1."},
+    {.path = "stop",
+     .unit = "s",
+     .presence = Presence::derived,
+     .default_value = "never",
+     .min = at_least(0),
+     .only_for = "prescribed",
+     .description = "Time the motion stops; the masters are then held where they are."},
+    {.path = "hold",
+     .kind = ValueKind::choice,
+     .presence = Presence::defaulted,
+     .default_value = "\"pin\"",
+     .choices = hold_choices,
+     .only_for = "prescribed",
+     .description = "`pin` leaves the directors free, `clamp` holds them at their reference."},
+};
+
+const KeySpec load_keys[] = {
+    {.path = "type",
+     .kind = ValueKind::choice,
+     .choices = load_choices,
+     .description = "`gravity` and `surface` act on every master, `pressure` on every face "
+                    "along its current normal (a follower load), `point`, `line` and `moment` "
+                    "on the selected masters."},
+    {.path = "acceleration",
+     .kind = ValueKind::vec3,
+     .unit = "m/s^2",
+     .only_for = "gravity",
+     .description = "Acceleration of gravity on every master's mass."},
+    {.path = "traction",
+     .kind = ValueKind::vec3,
+     .unit = "N/m^2",
+     .only_for = "surface",
+     .description = "Force per reference area, fixed direction."},
+    {.path = "pressure",
+     .unit = "Pa",
+     .only_for = "pressure",
+     .description = "Pressure along the current normal (positive pushes along +director)."},
+    {.path = "force",
+     .kind = ValueKind::vec3,
+     .unit = "N",
+     .only_for = "point",
+     .description = "Total force, shared equally by the selected masters."},
+    {.path = "force",
+     .kind = ValueKind::vec3,
+     .unit = "N/m",
+     .only_for = "line",
+     .description = "Force per reference length along the selected masters (at least 2)."},
+    {.path = "moment",
+     .kind = ValueKind::vec3,
+     .unit = "N m",
+     .only_for = "moment",
+     .description = "Total moment, shared equally by the selected masters."},
+    only_for(edge_key, concentrated),
+    only_for(box_key, concentrated),
+    only_for(box_min_key, concentrated),
+    only_for(box_max_key, concentrated),
+    only_for(plane_key, concentrated),
+    only_for(plane_point_key, concentrated),
+    only_for(plane_normal_key, concentrated),
+    only_for(at_key, concentrated),
+    {.path = "ramp",
+     .kind = ValueKind::table,
+     .presence = Presence::defaulted,
+     .default_value = "{start = 0, duration = 0}",
+     .description = "The load factor: 0 before `start`, rising linearly to 1 over `duration` "
+                    "(0 = a sudden load)."},
+    {.path = "ramp.start",
+     .unit = "s",
+     .presence = Presence::defaulted,
+     .default_value = "0.0",
+     .min = at_least(0),
+     .description = "Time the ramp begins."},
+    {.path = "ramp.duration",
+     .unit = "s",
+     .presence = Presence::defaulted,
+     .default_value = "0.0",
+     .min = at_least(0),
+     .description = "Time the ramp takes to reach 1."},
+};
+
+const KeySpec obstacle_keys[] = {
+    {.path = "type",
+     .kind = ValueKind::choice,
+     .choices = obstacle_choices,
+     .description = "A fixed rigid obstacle the shell's masters cannot penetrate (penalty, "
+                    "see [contact])."},
+    {.path = "point",
+     .kind = ValueKind::vec3,
      .unit = "m",
-     .rule = "<= box.max",
-     .description = "Lower corner `[x, y]` in reference coordinates."},
-    {.path = "box.max",
-     .kind = ValueKind::vec2,
+     .only_for = "plane",
+     .description = "A point on the plane."},
+    {.path = "normal",
+     .kind = ValueKind::vec3,
+     .unit = "-",
+     .rule = "non-zero",
+     .only_for = "plane",
+     .description = "Normal towards the free side."},
+    {.path = "center",
+     .kind = ValueKind::vec3,
      .unit = "m",
-     .description = "Upper corner `[x, y]` in reference coordinates."},
+     .only_for = "sphere,cylinder",
+     .description = "Centre of the sphere, or of the cylinder's axis segment."},
+    {.path = "radius",
+     .unit = "m",
+     .min = above(0),
+     .only_for = "sphere,cylinder",
+     .description = "Radius."},
+    {.path = "min",
+     .kind = ValueKind::vec3,
+     .unit = "m",
+     .rule = "< max componentwise",
+     .only_for = "box",
+     .description = "Lower corner of the axis-aligned box."},
+    {.path = "max",
+     .kind = ValueKind::vec3,
+     .unit = "m",
+     .only_for = "box",
+     .description = "Upper corner of the axis-aligned box."},
+    {.path = "axis",
+     .kind = ValueKind::vec3,
+     .unit = "-",
+     .rule = "non-zero",
+     .only_for = "cylinder",
+     .description = "Direction of the cylinder's axis."},
+    {.path = "length",
+     .unit = "m",
+     .min = above(0),
+     .only_for = "cylinder",
+     .description = "Length of the cylinder along its axis."},
 };
 
 const KeySpec probe_keys[] = {
@@ -423,20 +801,29 @@ const KeySpec probe_keys[] = {
      .rule = "unique; letters, digits, `_`",
      .description = "Names the probe's columns (`<name>_uz`, ...) and its summary entry."},
     {.path = "at",
-     .kind = ValueKind::vec2,
+     .kind = ValueKind::point,
      .unit = "m",
-     .rule = "on the plate",
-     .description = "Reference point `[x, y]`; the probe follows the master nearest to it."},
+     .rule = "[x, y] on rectangles only (then on the plate)",
+     .description = "Reference point `[x, y]` (z = 0) or `[x, y, z]`; the probe follows the "
+                    "master nearest to it."},
 };
 
 const KeyTable scene_table{"", "Scene tables (`[scene]`, `[shell]`, ...): keys as `table.key`.",
                            scene_keys};
 const KeyTable constraint_table{
     "constraint",
-    "Each `[[constraint]]` entry. Entries apply in order; a later entry overrides earlier ones on "
-    "the masters it selects, and an entry that selects no master is an error.",
+    "Each `[[constraint]]` entry. Entries apply in order; a later `clamp`, `pin` or `free` entry "
+    "overrides earlier ones on the masters it selects, and an entry that selects no master is an "
+    "error.",
     constraint_keys};
+const KeyTable load_table{"load",
+                          "Each `[[load]]` entry; loads add up. A selection that selects no master "
+                          "is an error.",
+                          load_keys};
+const KeyTable obstacle_table{"obstacle", "Each `[[obstacle]]` entry.", obstacle_keys};
 const KeyTable probe_table{"probe", "Each `[[probe]]` entry.", probe_keys};
+const KeyTable* const entry_tables[] = {&constraint_table, &load_table, &obstacle_table,
+                                        &probe_table};
 
 std::string quoted_choices(const KeySpec& spec) {
     std::string text = "one of";
@@ -494,6 +881,19 @@ std::string default_cell(const KeySpec& spec) {
     return "";
 }
 
+// "With `type = "a"` or `"b"`", for a key that only some variants use.
+std::string variants_text(const KeySpec& spec) {
+    std::string text = "With `" + std::string(variant_key(spec)) + " = ";
+    std::string_view rest = spec.only_for;
+    for (bool first = true;; first = false) {
+        const std::size_t comma = rest.find(',');
+        text += (first ? "\"" : " or \"") + std::string(rest.substr(0, comma)) + "\"";
+        if (comma == std::string_view::npos) break;
+        rest.remove_prefix(comma + 1);
+    }
+    return text + "`";
+}
+
 std::string kind_name(ValueKind kind) {
     switch (kind) {
     case ValueKind::number:
@@ -510,10 +910,14 @@ std::string kind_name(ValueKind kind) {
         return "[x, y]";
     case ValueKind::vec3:
         return "[x, y, z]";
+    case ValueKind::point:
+        return "[x, y] or [x, y, z]";
     case ValueKind::table:
         return "table";
     case ValueKind::range:
         return "\"auto\" or [min, max]";
+    case ValueKind::automatic_boolean:
+        return "\"auto\" or bool";
     }
     return "";
 }
@@ -526,14 +930,42 @@ const KeyTable& scene_key_table() {
 const KeyTable& constraint_key_table() {
     return constraint_table;
 }
+const KeyTable& load_key_table() {
+    return load_table;
+}
+const KeyTable& obstacle_key_table() {
+    return obstacle_table;
+}
 const KeyTable& probe_key_table() {
     return probe_table;
+}
+std::span<const KeyTable* const> entry_key_tables() {
+    return entry_tables;
+}
+const KeyTable* entry_key_table(std::string_view array) {
+    for (const KeyTable* table : entry_tables)
+        if (table->array == array) return table;
+    return nullptr;
+}
+
+bool used_by(const KeySpec& spec, std::string_view variant) {
+    if (spec.only_for.empty()) return true;
+    std::string_view rest = spec.only_for;
+    while (true) {
+        const std::size_t comma = rest.find(',');
+        if (rest.substr(0, comma) == variant) return true;
+        if (comma == std::string_view::npos) return false;
+        rest.remove_prefix(comma + 1);
+    }
+}
+
+std::string_view variant_key(const KeySpec& spec) {
+    return spec.path.starts_with("shell.") ? "geometry" : "type";
 }
 
 const KeySpec* find_key(const KeyTable& table, std::string_view path, std::string_view only_for) {
     for (const KeySpec& spec : table.keys)
-        if (spec.path == path &&
-            (only_for.empty() || spec.only_for.empty() || spec.only_for == only_for))
+        if (spec.path == path && (only_for.empty() || used_by(spec, only_for)))
             return &spec;
     return nullptr;
 }
@@ -593,7 +1025,11 @@ std::string allowed_values(const KeySpec& spec) {
         break;
     case ValueKind::vec2:
     case ValueKind::vec3:
+    case ValueKind::point:
         append(interval_text(spec).empty() ? "" : "each " + interval_text(spec));
+        break;
+    case ValueKind::automatic_boolean:
+        append("\"auto\", true or false");
         break;
     case ValueKind::table:
         append("a table");
@@ -612,16 +1048,15 @@ std::string allowed_values(const KeySpec& spec) {
 
 std::string keys_markdown() {
     std::string text;
-    for (const KeyTable* table : {&scene_table, &constraint_table, &probe_table}) {
+    for (const KeyTable* table :
+         {&scene_table, &constraint_table, &load_table, &obstacle_table, &probe_table}) {
         if (!text.empty()) text += "\n";
         text += std::string(table->heading) + "\n\n";
         text += "| Key | Type | Unit | Default | Allowed | Description |\n";
         text += "|---|---|---|---|---|---|\n";
         for (const KeySpec& spec : table->keys) {
             std::string description(spec.description);
-            if (!spec.only_for.empty())
-                description =
-                    "With `type = \"" + std::string(spec.only_for) + "\"`: " + description;
+            if (!spec.only_for.empty()) description = variants_text(spec) + ": " + description;
             text += "| `" + std::string(spec.path) + "` | " + markdown_cell(kind_name(spec.kind)) +
                     " | " + markdown_cell(spec.unit) + " | " + markdown_cell(default_cell(spec)) +
                     " | " + markdown_cell(allowed_values(spec)) + " | " +

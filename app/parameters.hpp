@@ -10,8 +10,21 @@
 
 namespace hmps {
 
-// range: the string "auto" or an array [min, max] with min < max.
-enum class ValueKind { number, integer, boolean, string, choice, vec2, vec3, table, range };
+// range: the string "auto" or an array [min, max] with min < max. point: [x, y] or [x, y, z].
+// switch: the string "auto", true or false.
+enum class ValueKind {
+    number,
+    integer,
+    boolean,
+    string,
+    choice,
+    vec2,
+    vec3,
+    point,
+    table,
+    range,
+    automatic_boolean
+};
 
 // One end of an allowed interval.
 struct Limit {
@@ -35,13 +48,15 @@ struct KeySpec {
     std::optional<Limit> min = {}, max = {}; // numbers, integers and each vector component
     std::span<const std::string_view> choices = {};
     std::string_view rule = "";     // a further condition, part of "allowed"
-    std::string_view only_for = ""; // [initial] keys: the initial type that uses the key
+    // The variants that use the key, comma-separated ("cylinder,sphere_cap"): the value of the
+    // table's variant key (`type`, or `geometry` for shell.*); empty: every variant.
+    std::string_view only_for = "";
     std::string_view description = "";
 };
 
 struct KeyTable {
-    // Empty for the scene's ordinary tables; "constraint" or "probe" for the keys of each
-    // entry of that array of tables.
+    // Empty for the scene's ordinary tables; "constraint", "load", "obstacle" or "probe" for
+    // the keys of each entry of that array of tables.
     std::string_view array;
     std::string_view heading; // Markdown line printed above the table
     std::span<const KeySpec> keys;
@@ -49,7 +64,18 @@ struct KeyTable {
 
 const KeyTable& scene_key_table();
 const KeyTable& constraint_key_table();
+const KeyTable& load_key_table();
+const KeyTable& obstacle_key_table();
 const KeyTable& probe_key_table();
+// The key tables of the arrays of tables ([[constraint]], [[load]], ...), in document order.
+std::span<const KeyTable* const> entry_key_tables();
+// Nullptr when no array of tables has that name.
+const KeyTable* entry_key_table(std::string_view array);
+
+// Whether the key is used by the variant (spec.only_for empty, or the variant is listed).
+bool used_by(const KeySpec& spec, std::string_view variant);
+// The key that chooses the variants of a key: "geometry" for shell.*, otherwise "type".
+std::string_view variant_key(const KeySpec& spec);
 
 // Nullptr when the table has no such key. With only_for empty, any variant of the key matches.
 const KeySpec* find_key(const KeyTable& table, std::string_view path,

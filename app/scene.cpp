@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
@@ -51,6 +52,18 @@ std::string join_path(const std::string& prefix, std::string_view name) {
     return prefix.empty() ? std::string(name) : prefix + "." + std::string(name);
 }
 
+// What chooses a key's variant, for messages: "initial type", "geometry", "constraint type".
+std::string variant_phrase(const KeyTable& table, const KeySpec& spec) {
+    if (!table.array.empty()) return std::string(table.array) + " type";
+    return spec.path.starts_with("shell.") ? "geometry" : "initial type";
+}
+
+// The values of a point key: [x, y] (z = 0) or [x, y, z].
+struct PointValue {
+    std::array<double, 3> value{};
+    std::size_t components = 3;
+};
+
 // Names of the keys directly below a prefix of a key table ("shell" -> "geometry, size, ...").
 std::string keys_below(const KeyTable& table, const std::string& prefix) {
     std::vector<std::string> names;
@@ -64,7 +77,7 @@ std::string keys_below(const KeyTable& table, const std::string& prefix) {
         if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
     }
     if (prefix.empty() && table.array.empty())
-        for (const KeyTable* entries : {&constraint_key_table(), &probe_key_table()})
+        for (const KeyTable* entries : entry_key_tables())
             names.push_back("[[" + std::string(entries->array) + "]]");
     std::string text;
     for (const std::string& name : names)
@@ -126,38 +139,41 @@ class TableReader {
 
     double number(std::string_view path, std::string_view only_for = {}) {
         const KeySpec& spec = key_spec(keys_, path, only_for);
-        return checked_number(spec, value_node(spec), shown(path));
+        return checked_number(spec, value_node(spec, only_for), shown(path));
     }
 
     long long integer(std::string_view path, std::string_view only_for = {}) {
         const KeySpec& spec = key_spec(keys_, path, only_for);
-        const toml::node& node = value_node(spec);
+        const toml::node& node = value_node(spec, only_for);
         if (!node.is_integer()) type_error(spec, node, shown(path));
         const long long value = *node.value<long long>();
         check_range(spec, static_cast<double>(value), node, shown(path));
         return value;
     }
 
-    bool boolean(std::string_view path) {
-        const KeySpec& spec = key_spec(keys_, path);
-        const toml::node& node = value_node(spec);
+    bool boolean(std::string_view path, std::string_view only_for = {}) {
+        const KeySpec& spec = key_spec(keys_, path, only_for);
+        const toml::node& node = value_node(spec, only_for);
         if (!node.is_boolean()) type_error(spec, node, shown(path));
         return *node.value<bool>();
     }
 
-    std::optional<std::string> optional_text(std::string_view path) {
-        const KeySpec& spec = key_spec(keys_, path);
-        const toml::node* node = lookup(spec);
+    std::optional<std::string> optional_text(std::string_view path,
+                                             std::string_view only_for = {}) {
+        const KeySpec& spec = key_spec(keys_, path, only_for);
+        const toml::node* node = lookup(spec, only_for);
         if (!node) return std::nullopt;
         if (!node->is_string()) type_error(spec, *node, shown(path));
         return *node->value<std::string>();
     }
-    std::string text(std::string_view path) { return optional_text(path).value(); }
+    std::string text(std::string_view path, std::string_view only_for = {}) {
+        return optional_text(path, only_for).value();
+    }
 
     // The chosen option's index in the key's choices.
-    std::size_t choice(std::string_view path) {
-        const KeySpec& spec = key_spec(keys_, path);
-        const toml::node& node = value_node(spec);
+    std::size_t choice(std::string_view path, std::string_view only_for = {}) {
+        const KeySpec& spec = key_spec(keys_, path, only_for);
+        const toml::node& node = value_node(spec, only_for);
         if (!node.is_string()) type_error(spec, node, shown(path));
         const std::string value = *node.value<std::string>();
         const auto found = std::find(spec.choices.begin(), spec.choices.end(), value);
@@ -171,7 +187,7 @@ class TableReader {
     std::optional<std::array<double, N>> optional_vector(std::string_view path,
                                                          std::string_view only_for = {}) {
         const KeySpec& spec = key_spec(keys_, path, only_for);
-        const toml::node* node = lookup(spec);
+        const toml::node* node = lookup(spec, only_for);
         if (!node) return std::nullopt;
         const toml::array* array = node->as_array();
         if (!array || array->size() != N) type_error(spec, *node, shown(path));
@@ -183,6 +199,48 @@ class TableReader {
     template <std::size_t N>
     std::array<double, N> vector(std::string_view path, std::string_view only_for = {}) {
         return optional_vector<N>(path, only_for).value();
+    }
+
+    std::optional<PointValue> optional_point(std::string_view path,
+                                             std::string_view only_for = {}) {
+        const KeySpec& spec = key_spec(keys_, path, only_for);
+        const toml::node* node = lookup(spec, only_for);
+        if (!node) return std::nullopt;
+        const toml::array* array = node->as_array();
+        if (!array || (array->size() != 2 && array->size() != 3))
+            type_error(spec, *node, shown(path));
+        PointValue point;
+        point.components = array->size();
+        for (std::size_t i = 0; i < point.components; ++i)
+            point.value[i] = checked_number(spec, *array->get(i), shown(path));
+        return point;
+    }
+    PointValue point(std::string_view path, std::string_view only_for = {}) {
+        return optional_point(path, only_for).value();
+    }
+
+    // A unit vector from a non-zero vector key.
+    std::array<double, 3> direction(std::string_view path, std::string_view only_for = {}) {
+        std::array<double, 3> v = vector<3>(path, only_for);
+        const double length = std::hypot(v[0], v[1], v[2]);
+        if (!(length > 0.0))
+            fail(path, "is zero", allowed_values(key_spec(keys_, path, only_for)));
+        for (double& component : v)
+            component /= length;
+        return v;
+    }
+
+    // An "auto"-or-bool key: nullopt for "auto".
+    std::optional<bool> automatic_boolean(std::string_view path) {
+        const KeySpec& spec = key_spec(keys_, path);
+        const toml::node& node = value_node(spec);
+        if (node.is_boolean()) return *node.value<bool>();
+        if (const auto text = node.value<std::string>()) {
+            if (*text == "auto") return std::nullopt;
+            locator_.fail(shown(path), node.source(), "unknown value \"" + *text + "\"",
+                          allowed_values(spec));
+        }
+        type_error(spec, node, shown(path));
     }
 
     // A range key: nullopt for "auto", else [min, max] with min < max.
@@ -208,17 +266,17 @@ class TableReader {
 
   private:
     // For keys read as always present: the key's node or its registry default.
-    const toml::node& value_node(const KeySpec& spec) {
-        if (const toml::node* node = lookup(spec)) return *node;
+    const toml::node& value_node(const KeySpec& spec, std::string_view variant = {}) {
+        if (const toml::node* node = lookup(spec, variant)) return *node;
         throw std::logic_error("scene key " + std::string(spec.path) + " has no default");
     }
 
     // The key's node; its registry default when absent; nullptr when absent without one.
-    const toml::node* lookup(const KeySpec& spec) {
+    const toml::node* lookup(const KeySpec& spec, std::string_view variant = {}) {
         if (const toml::node* node = table_.at_path(spec.path).node()) return node;
         switch (spec.presence) {
         case Presence::required:
-            missing(spec);
+            missing(spec, variant);
         case Presence::defaulted:
             defaults_.push_back(toml::parse("v = " + std::string(spec.default_value)));
             return defaults_.back().get("v");
@@ -229,7 +287,7 @@ class TableReader {
         return nullptr;
     }
 
-    [[noreturn]] void missing(const KeySpec& spec) const {
+    [[noreturn]] void missing(const KeySpec& spec, std::string_view variant) const {
         const std::string_view path = spec.path;
         const std::size_t dot = path.rfind('.');
         const toml::node* parent =
@@ -240,7 +298,8 @@ class TableReader {
         else if (dot != std::string_view::npos)
             context = "in [" + std::string(path.substr(0, dot)) + "]";
         if (!spec.only_for.empty())
-            context = "for initial type \"" + std::string(spec.only_for) + "\"";
+            context = "for " + variant_phrase(keys_, spec) + " \"" +
+                      std::string(variant.empty() ? spec.only_for : variant) + "\"";
         const std::string parent_path =
             dot == std::string_view::npos ? shown_prefix_ : shown(path.substr(0, dot));
         const std::string location =
@@ -277,6 +336,12 @@ class TableReader {
             break;
         case ValueKind::range:
             expected = "\"auto\" or an array of 2 numbers [min, max]";
+            break;
+        case ValueKind::point:
+            expected = "an array of 2 or 3 numbers [x, y] or [x, y, z]";
+            break;
+        case ValueKind::automatic_boolean:
+            expected = "\"auto\", true or false";
             break;
         }
         std::string got = node_type_name(node);
@@ -326,7 +391,7 @@ class KnownKeyCheck {
     void check_scene(const toml::table& scene) {
         for (auto&& [key, node] : scene) {
             const std::string name(key.str());
-            if (name == "constraint" || name == "probe") {
+            if (entry_key_table(name)) {
                 check_entries(name, node, key.source());
                 continue;
             }
@@ -337,7 +402,7 @@ class KnownKeyCheck {
   private:
     void check_entries(const std::string& name, const toml::node& node,
                        const toml::source_region& key_source) {
-        const KeyTable& keys = name == "constraint" ? constraint_key_table() : probe_key_table();
+        const KeyTable& keys = *entry_key_table(name);
         const toml::array* entries = node.as_array();
         const bool all_tables =
             entries && std::all_of(entries->begin(), entries->end(),
@@ -404,11 +469,6 @@ toml::table parse_scene_file(const std::string& path) {
     }
 }
 
-Support support_of(std::size_t choice) {
-    constexpr Support supports[] = {Support::clamp, Support::pin, Support::free};
-    return supports[choice];
-}
-
 Edge edge_of(std::size_t choice) {
     constexpr Edge edges[] = {Edge::x_min, Edge::x_max, Edge::y_min, Edge::y_max};
     return edges[choice];
@@ -426,6 +486,26 @@ std::optional<Field> field_of(std::size_t choice) {
     return fields[choice - 1];
 }
 
+constexpr double degree = std::numbers::pi / 180.0;
+
+// Row-major rotation by angle (rad) about a unit axis (Rodrigues).
+void axis_angle_rotation(const std::array<double, 3>& n, double angle, double r[9]) {
+    const double c = std::cos(angle), s = std::sin(angle), t = 1.0 - c;
+    const double rotation[9] = {c + t * n[0] * n[0],        t * n[0] * n[1] - s * n[2],
+                                t * n[0] * n[2] + s * n[1], t * n[0] * n[1] + s * n[2],
+                                c + t * n[1] * n[1],        t * n[1] * n[2] - s * n[0],
+                                t * n[0] * n[2] - s * n[1], t * n[1] * n[2] + s * n[0],
+                                c + t * n[2] * n[2]};
+    std::copy(rotation, rotation + 9, r);
+}
+
+std::string vector_text(const double* v, std::size_t n) {
+    std::string text = "[";
+    for (std::size_t i = 0; i < n; ++i)
+        text += (i == 0 ? "" : ", ") + format_number(v[i]);
+    return text + "]";
+}
+
 class SceneReader {
   public:
     SceneReader(const Locator& locator, const toml::table& root)
@@ -441,6 +521,8 @@ class SceneReader {
         read_model(scene);
         read_stepping(scene);
         read_constraints(scene);
+        read_loads(scene);
+        read_damping_and_contact(scene);
         read_initial(scene);
         read_probes(scene);
         read_render(scene.render);
@@ -455,21 +537,97 @@ class SceneReader {
         if (name && (name->empty() || name->find('/') != std::string::npos))
             keys_.fail("scene.name", "\"" + *name + "\" cannot name an output directory",
                        allowed_values(key_spec(scene_key_table(), "scene.name")));
-        scene.duration = keys_.number("scene.duration");
+        scene.static_solve = keys_.boolean("scene.static");
+        if (scene.static_solve) {
+            if (keys_.has("scene.duration"))
+                keys_.fail("scene.duration",
+                           "is not used by a static solve (scene.static = true): it relaxes "
+                           "until equilibrium, up to static.max_iterations steps",
+                           "no scene.duration with scene.static = true");
+            scene.static_tolerance = keys_.number("static.tolerance");
+            scene.static_max_iterations = keys_.integer("static.max_iterations");
+        } else {
+            for (const char* key : {"static.tolerance", "static.max_iterations"})
+                if (keys_.has(key))
+                    keys_.fail(key, "is used only by a static solve",
+                               "with scene.static = true");
+            scene.duration = keys_.number("scene.duration");
+        }
     }
 
     void read_shell(Scene& scene) {
-        keys_.choice("shell.geometry"); // "rectangle" is the only geometry so far
-        const auto size = keys_.vector<2>("shell.size");
-        scene.size[0] = size[0];
-        scene.size[1] = size[1];
-        scene.spacing = keys_.number("shell.spacing");
-        const double shorter_side = std::min(size[0], size[1]);
-        if (scene.spacing > shorter_side)
-            keys_.fail("shell.spacing",
-                       format_number(scene.spacing) + " m is larger than the plate's shorter side",
-                       "<= min(shell.size) = " + format_number(shorter_side) + " (m)");
+        const KeySpec& geometry_spec = key_spec(scene_key_table(), "shell.geometry");
+        const std::size_t choice = keys_.choice("shell.geometry");
+        const std::string_view geometry = geometry_spec.choices[choice];
+        check_variant_keys(root_["shell"].as_table(), scene_key_table(), "shell", "", "geometry",
+                           geometry, "geometry");
+        ShellSpec& shell = scene.shell;
+        constexpr GeometryKind kinds[] = {GeometryKind::rectangle, GeometryKind::cylinder,
+                                          GeometryKind::sphere_cap, GeometryKind::hemisphere,
+                                          GeometryKind::mesh};
+        shell.kind = kinds[choice];
+        if (shell.kind != GeometryKind::mesh)
+            scene.spacing = keys_.number("shell.spacing", geometry);
+        switch (shell.kind) {
+        case GeometryKind::rectangle: {
+            const auto size = keys_.vector<2>("shell.size", geometry);
+            scene.size[0] = size[0];
+            scene.size[1] = size[1];
+            const double shorter_side = std::min(size[0], size[1]);
+            if (scene.spacing > shorter_side)
+                keys_.fail("shell.spacing",
+                           format_number(scene.spacing) +
+                               " m is larger than the plate's shorter side",
+                           "<= min(shell.size) = " + format_number(shorter_side) + " (m)");
+            break;
+        }
+        case GeometryKind::cylinder:
+            shell.radius = keys_.number("shell.radius", geometry);
+            shell.length = keys_.number("shell.length", geometry);
+            shell.angle = keys_.number("shell.angle", geometry) * degree;
+            break;
+        case GeometryKind::sphere_cap:
+        case GeometryKind::hemisphere: {
+            shell.radius = keys_.number("shell.radius", geometry);
+            const double extent =
+                shell.kind == GeometryKind::hemisphere ? 90.0 : keys_.number("shell.extent", geometry);
+            const double hole = keys_.number("shell.hole", geometry);
+            if (hole >= extent)
+                keys_.fail("shell.hole",
+                           format_number(hole) + " deg is not below the extent " +
+                               format_number(extent) + " deg",
+                           "0 <= hole < extent (deg)");
+            const double azimuth = keys_.number("shell.azimuth", geometry);
+            if (azimuth < 360.0 && hole == 0.0)
+                keys_.fail("shell.azimuth",
+                           format_number(azimuth) +
+                               " deg: a cap without a hole must span the full azimuth",
+                           "360 without shell.hole, (0, 360] with one (deg)");
+            shell.extent = extent * degree;
+            shell.hole = hole * degree;
+            shell.azimuth = azimuth * degree;
+            break;
+        }
+        case GeometryKind::mesh: {
+            const std::string file = keys_.text("shell.file", geometry);
+            if (file.empty())
+                keys_.fail("shell.file", "is empty",
+                           allowed_values(key_spec(scene_key_table(), "shell.file", geometry)));
+            const std::filesystem::path path(file);
+            shell.mesh_file = path.is_absolute()
+                                  ? file
+                                  : (std::filesystem::path(locator_.file()).parent_path() / path)
+                                        .string();
+            shell.mesh_scale = keys_.number("shell.scale", geometry);
+            const toml::node* node = root_.at_path("shell.file").node();
+            shell.location = locator_.where("shell.file", node->source());
+            break;
+        }
+        }
         scene.thickness = keys_.number("shell.thickness");
+        std::ranges::copy(keys_.vector<3>("shell.translate"), shell.translate);
+        const auto axis = keys_.direction("shell.rotate_axis");
+        axis_angle_rotation(axis, keys_.number("shell.rotate_angle") * degree, shell.rotation);
     }
 
     void read_material(Scene& scene) {
@@ -482,7 +640,7 @@ class SceneReader {
         scene.rotations =
             keys_.choice("model.rotations") == 0 ? Rotations::small : Rotations::finite;
         scene.theta_max = keys_.number("model.theta_max");
-        scene.rotary_inertia_scaling = keys_.boolean("model.rotary_inertia_scaling");
+        scene.rotary_inertia_scaling = keys_.automatic_boolean("model.rotary_inertia_scaling");
     }
 
     void read_stepping(Scene& scene) {
@@ -493,59 +651,277 @@ class SceneReader {
         scene.output_interval = keys_.number("output.interval");
     }
 
-    void read_constraints(Scene& scene) {
-        const toml::array* entries = root_["constraint"].as_array();
+    // Rejects every key of the table (below the registry prefix) that the chosen variant does
+    // not use, naming the keys it does use.
+    void check_variant_keys(const toml::table* table, const KeyTable& keys,
+                            const std::string& prefix, const std::string& shown_prefix,
+                            std::string_view chooser, std::string_view variant,
+                            const std::string& what) const {
+        if (!table) return;
+        for (auto&& [key, node] : *table) {
+            if (key.str() == chooser) continue;
+            const std::string path = join_path(prefix, key.str());
+            const bool used = std::any_of(keys.keys.begin(), keys.keys.end(), [&](const KeySpec& s) {
+                return (s.path == path || s.path.starts_with(path + ".")) && used_by(s, variant);
+            });
+            if (!used)
+                locator_.fail(join_path(shown_prefix, path), key.source(),
+                              "not used by " + what + " \"" + std::string(variant) + "\"",
+                              "with " + std::string(chooser) + " = \"" + std::string(variant) +
+                                  "\": " + keys_for(keys, prefix, chooser, variant));
+        }
+    }
+
+    static std::string keys_for(const KeyTable& keys, const std::string& prefix,
+                                std::string_view chooser, std::string_view variant) {
+        std::vector<std::string> names;
+        for (const KeySpec& spec : keys.keys) {
+            std::string_view rest = spec.path;
+            if (!prefix.empty()) {
+                if (!rest.starts_with(prefix + ".")) continue;
+                rest.remove_prefix(prefix.size() + 1);
+            }
+            const std::string name(rest.substr(0, rest.find('.')));
+            if (name == chooser || !used_by(spec, variant)) continue;
+            if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+        }
+        std::string text;
+        for (const std::string& name : names)
+            text += (text.empty() ? "" : ", ") + name;
+        return text.empty() ? "no other keys" : text;
+    }
+
+    // The entry's `edge`, `box`, `plane` or `at` (exactly one).
+    Selection read_selection(const Scene& scene, TableReader& entry, const toml::table& table,
+                             const std::string& label, std::string_view variant) {
+        const std::string rule(key_spec(constraint_key_table(), "box").rule);
+        std::vector<std::string> given;
+        for (const char* key : {"edge", "box", "plane", "at"})
+            if (entry.has(key)) given.push_back(key);
+        if (given.size() != 1)
+            locator_.fail(label, table.source(),
+                          given.empty() ? "gives no selection (neither edge, box, plane nor at)"
+                                        : "gives both " + given[0] + " and " + given[1],
+                          rule);
+        const bool rectangle = scene.shell.kind == GeometryKind::rectangle;
+        Selection selection;
+        if (entry.has("edge")) {
+            if (!rectangle)
+                entry.fail("edge", "selects a side of a rectangle; this geometry has none",
+                           "box, plane or at");
+            selection.edge = edge_of(entry.choice("edge", variant));
+        } else if (entry.has("box")) {
+            const PointValue lo = entry.point("box.min", variant);
+            const PointValue hi = entry.point("box.max", variant);
+            if (lo.components != hi.components)
+                entry.fail("box.max", "has " + std::to_string(hi.components) +
+                                          " components, box.min " +
+                                          std::to_string(lo.components),
+                           "both [x, y] or both [x, y, z]");
+            for (std::size_t i = 0; i < lo.components; ++i)
+                if (lo.value[i] > hi.value[i])
+                    entry.fail("box.min",
+                               "box.min " + vector_text(lo.value.data(), lo.components) +
+                                   " exceeds box.max " +
+                                   vector_text(hi.value.data(), hi.components),
+                               "box.min <= box.max componentwise");
+            constexpr double all_z = std::numeric_limits<double>::infinity();
+            Box box{{lo.value[0], lo.value[1], -all_z}, {hi.value[0], hi.value[1], all_z}};
+            if (lo.components == 3) box.lo[2] = lo.value[2], box.hi[2] = hi.value[2];
+            selection.box = box;
+        } else if (entry.has("plane")) {
+            Plane plane;
+            std::ranges::copy(entry.vector<3>("plane.point", variant), plane.point);
+            std::ranges::copy(entry.direction("plane.normal", variant), plane.normal);
+            selection.plane = plane;
+        } else {
+            const PointValue at = entry.point("at", variant);
+            if (at.components == 2 && !rectangle)
+                entry.fail("at", "[x, y] is a point of a rectangle", "[x, y, z] (m)");
+            selection.at = at.value;
+            selection.at_on_plate = at.components == 2;
+        }
+        return selection;
+    }
+
+    template <class Read>
+    void for_each_entry(const std::string& array, const KeyTable& keys, Read read) {
+        const toml::array* entries = root_[array].as_array();
         if (!entries) return;
         for (std::size_t i = 0; i < entries->size(); ++i) {
-            const std::string label = "constraint[" + std::to_string(i) + "]";
+            const std::string label = array + "[" + std::to_string(i) + "]";
             const toml::table& table = *entries->get(i)->as_table();
-            TableReader entry(locator_, table, constraint_key_table(), label);
+            TableReader entry(locator_, table, keys, label);
+            const std::string_view type = key_spec(keys, "type").choices[entry.choice("type")];
+            check_variant_keys(&table, keys, "", label, "type", type, array + " type");
+            read(entry, table, label, type);
+        }
+    }
+
+    void read_constraints(Scene& scene) {
+        for_each_entry("constraint", constraint_key_table(), [&](TableReader& entry,
+                                                                 const toml::table& table,
+                                                                 const std::string& label,
+                                                                 std::string_view type) {
+            constexpr ConstraintKind kinds[] = {ConstraintKind::clamp,     ConstraintKind::pin,
+                                                ConstraintKind::free,      ConstraintKind::symmetry,
+                                                ConstraintKind::diaphragm, ConstraintKind::prescribed};
             ConstraintSpec constraint;
             constraint.label = label;
             constraint.location = locator_.where(label, table.source());
-            constraint.support = support_of(entry.choice("type"));
-            const std::string rule(key_spec(constraint_key_table(), "edge").rule);
-            if (entry.has("edge") == entry.has("box"))
-                locator_.fail(label, table.source(),
-                              entry.has("edge") ? "gives both edge and box"
-                                                : "gives neither edge nor box",
-                              rule);
-            if (entry.has("edge")) {
-                constraint.edge = edge_of(entry.choice("edge"));
-            } else {
-                const auto lo = entry.vector<2>("box.min");
-                const auto hi = entry.vector<2>("box.max");
-                if (lo[0] > hi[0] || lo[1] > hi[1])
-                    entry.fail("box.min", "box.min exceeds box.max in x or y",
-                               "box.min <= box.max componentwise");
-                constexpr double all_z = std::numeric_limits<double>::infinity();
-                constraint.box = Box{{lo[0], lo[1], -all_z}, {hi[0], hi[1], all_z}};
+            constraint.kind = kinds[entry.choice("type")];
+            constraint.selection = read_selection(scene, entry, table, label, type);
+            if (constraint.kind == ConstraintKind::symmetry ||
+                constraint.kind == ConstraintKind::diaphragm) {
+                if (entry.has("normal"))
+                    std::ranges::copy(entry.direction("normal", type), constraint.normal);
+                else if (constraint.selection.plane)
+                    std::copy_n(constraint.selection.plane->normal, 3, constraint.normal);
+                else
+                    locator_.fail(label, table.source(),
+                                  "normal: missing: a " + std::string(type) +
+                                      " needs a normal unless its selection is a plane",
+                                  "normal = [x, y, z], or plane = {point, normal}");
+            } else if (constraint.kind == ConstraintKind::prescribed) {
+                std::ranges::copy(entry.vector<3>("velocity", type), constraint.velocity);
+                constraint.ramp = read_ramp(entry, type);
+                if (entry.has("stop")) constraint.stop = entry.number("stop", type);
+                constraint.hold_director = entry.choice("hold", type) == 1;
             }
             scene.constraints.push_back(constraint);
+        });
+    }
+
+    static Ramp read_ramp(TableReader& entry, std::string_view type) {
+        Ramp ramp;
+        ramp.start = entry.number("ramp.start", type);
+        ramp.duration = entry.number("ramp.duration", type);
+        return ramp;
+    }
+
+    void read_loads(Scene& scene) {
+        for_each_entry("load", load_key_table(), [&](TableReader& entry, const toml::table& table,
+                                                     const std::string& label,
+                                                     std::string_view type) {
+            constexpr LoadType types[] = {LoadType::gravity, LoadType::surface, LoadType::pressure,
+                                          LoadType::point,   LoadType::line,    LoadType::moment};
+            LoadEntry load;
+            load.label = label;
+            load.location = locator_.where(label, table.source());
+            load.type = types[entry.choice("type")];
+            const char* vector_key = nullptr;
+            switch (load.type) {
+            case LoadType::gravity:
+                vector_key = "acceleration";
+                break;
+            case LoadType::surface:
+                vector_key = "traction";
+                break;
+            case LoadType::pressure:
+                load.pressure = entry.number("pressure", type);
+                break;
+            case LoadType::point:
+            case LoadType::line:
+                vector_key = "force";
+                break;
+            case LoadType::moment:
+                vector_key = "moment";
+                break;
+            }
+            if (vector_key) std::ranges::copy(entry.vector<3>(vector_key, type), load.vector);
+            if (load.type == LoadType::point || load.type == LoadType::line ||
+                load.type == LoadType::moment)
+                load.selection = read_selection(scene, entry, table, label, type);
+            load.ramp = read_ramp(entry, type);
+            scene.loads.push_back(load);
+        });
+    }
+
+    void read_obstacles(Scene& scene) {
+        for_each_entry("obstacle", obstacle_key_table(), [&](TableReader& entry,
+                                                             const toml::table&,
+                                                             const std::string&,
+                                                             std::string_view type) {
+            Obstacle obstacle;
+            if (type == "plane") {
+                obstacle.kind = ObstacleKind::plane;
+                std::ranges::copy(entry.vector<3>("point", type), obstacle.center);
+                std::ranges::copy(entry.direction("normal", type), obstacle.axis);
+            } else if (type == "sphere") {
+                obstacle.kind = ObstacleKind::sphere;
+                std::ranges::copy(entry.vector<3>("center", type), obstacle.center);
+                obstacle.radius = entry.number("radius", type);
+            } else if (type == "box") {
+                obstacle.kind = ObstacleKind::box;
+                const auto lo = entry.vector<3>("min", type);
+                const auto hi = entry.vector<3>("max", type);
+                for (int i = 0; i < 3; ++i) {
+                    if (!(lo[i] < hi[i]))
+                        entry.fail("min",
+                                   "min " + vector_text(lo.data(), 3) + " is not below max " +
+                                       vector_text(hi.data(), 3),
+                                   "min < max componentwise");
+                    obstacle.center[i] = 0.5 * (lo[i] + hi[i]);
+                    obstacle.half_extent[i] = 0.5 * (hi[i] - lo[i]);
+                }
+            } else {
+                obstacle.kind = ObstacleKind::cylinder;
+                std::ranges::copy(entry.vector<3>("center", type), obstacle.center);
+                std::ranges::copy(entry.direction("axis", type), obstacle.axis);
+                obstacle.radius = entry.number("radius", type);
+                obstacle.half_extent[0] = 0.5 * entry.number("length", type);
+            }
+            scene.obstacles.push_back(obstacle);
+        });
+    }
+
+    void read_damping_and_contact(Scene& scene) {
+        scene.damping.mass = keys_.number("damping.mass");
+        scene.damping.strain_rate = keys_.number("damping.strain_rate");
+        read_obstacles(scene);
+        scene.self_contact.enabled = keys_.boolean("self_contact.enabled");
+        if (scene.self_contact.enabled) {
+            scene.self_contact.distance = keys_.number("self_contact.distance");
+            scene.self_contact.stiffness = keys_.number("self_contact.stiffness");
+        } else {
+            for (const char* key : {"self_contact.distance", "self_contact.stiffness"})
+                if (keys_.has(key))
+                    keys_.fail(key, "is used only with self_contact.enabled = true",
+                               "self_contact.enabled = true");
         }
+        if (scene.obstacles.empty() && !scene.self_contact.enabled) {
+            for (const char* key : {"contact.stiffness", "contact.friction", "contact.distance"})
+                if (keys_.has(key))
+                    keys_.fail(key, "is unused: the scene has no [[obstacle]] and no self-contact",
+                               "an [[obstacle]] or self_contact.enabled = true");
+            return;
+        }
+        if (keys_.has("contact.stiffness"))
+            scene.contact.stiffness = keys_.number("contact.stiffness");
+        scene.contact.friction = keys_.number("contact.friction");
+        if (keys_.has("contact.distance"))
+            scene.contact.distance = keys_.number("contact.distance");
     }
 
     void read_initial(Scene& scene) {
         const KeySpec& type_spec = key_spec(scene_key_table(), "initial.type");
         const std::string_view type = type_spec.choices[keys_.choice("initial.type")];
-        if (const toml::table* initial = root_["initial"].as_table())
-            for (auto&& [key, node] : *initial) {
-                const std::string path = "initial." + std::string(key.str());
-                if (key.str() != "type" && !find_key(scene_key_table(), path, type))
-                    locator_.fail(path, key.source(),
-                                  "not used by initial type \"" + std::string(type) + "\"",
-                                  "with type = \"" + std::string(type) + "\": " + keys_for(type));
-            }
+        check_variant_keys(root_["initial"].as_table(), scene_key_table(), "initial", "", "type",
+                           type, "initial type");
         if (type == "rest") {
             scene.initial = RestStart{};
         } else if (type == "cantilever_mode") {
+            if (scene.shell.kind != GeometryKind::rectangle)
+                keys_.fail("initial.type",
+                           "\"cantilever_mode\" is the mode of a rectangular plate clamped at x = 0",
+                           "another initial type for this geometry");
             scene.initial = CantileverModeStart{keys_.number("initial.amplitude", type)};
         } else if (type == "uniform") {
             UniformStart start;
             std::ranges::copy(keys_.vector<3>("initial.velocity", type), start.velocity);
             scene.initial = start;
         } else if (type == "spin") {
-            scene.initial = read_spin(scene, type);
+            scene.initial = read_spin(type);
         } else {
             RandomPerturbation random;
             random.seed = static_cast<std::uint64_t>(keys_.integer("initial.seed", type));
@@ -557,29 +933,13 @@ class SceneReader {
         }
     }
 
-    SpinStart read_spin(const Scene& scene, std::string_view type) {
+    SpinStart read_spin(std::string_view type) {
         SpinStart spin;
         spin.rate = keys_.number("initial.rate", type);
-        const auto axis = keys_.vector<3>("initial.axis", type);
-        const double length = std::hypot(axis[0], axis[1], axis[2]);
-        if (length == 0.0)
-            keys_.fail("initial.axis", "the axis is zero",
-                       allowed_values(key_spec(scene_key_table(), "initial.axis")));
-        for (int i = 0; i < 3; ++i)
-            spin.axis[i] = axis[i] / length;
-        const auto center = keys_.optional_vector<3>("initial.center", type);
-        const std::array<double, 3> plate_centre{scene.size[0] / 2, scene.size[1] / 2, 0.0};
-        std::ranges::copy(center.value_or(plate_centre), spin.center);
+        const auto axis = keys_.direction("initial.axis", type);
+        std::ranges::copy(axis, spin.axis);
+        spin.center = keys_.optional_vector<3>("initial.center", type);
         return spin;
-    }
-
-    static std::string keys_for(std::string_view type) {
-        std::string text;
-        for (const KeySpec& spec : scene_key_table().keys)
-            if (spec.only_for == type)
-                text += (text.empty() ? "" : ", ") +
-                        std::string(spec.path.substr(std::string_view("initial.").size()));
-        return text.empty() ? "no other keys" : text;
     }
 
     void read_probes(Scene& scene) {
@@ -604,15 +964,20 @@ class SceneReader {
                                "duplicate probe name \"" + probe.name + "\" (probe[" +
                                    std::to_string(j) + "] has it)",
                                rule);
-            const auto at = entry.vector<2>("at");
-            if (at[0] < 0 || at[0] > scene.size[0] || at[1] < 0 || at[1] > scene.size[1])
-                entry.fail("at",
-                           "[" + format_number(at[0]) + ", " + format_number(at[1]) +
-                               "] lies outside the plate",
-                           "0 <= x <= " + format_number(scene.size[0]) +
-                               ", 0 <= y <= " + format_number(scene.size[1]) + " (m)");
-            probe.at[0] = at[0];
-            probe.at[1] = at[1];
+            const PointValue at = entry.point("at");
+            if (at.components == 2) {
+                if (scene.shell.kind != GeometryKind::rectangle)
+                    entry.fail("at", "[x, y] is a point of a rectangle", "[x, y, z] (m)");
+                const auto& p = at.value;
+                if (p[0] < 0 || p[0] > scene.size[0] || p[1] < 0 || p[1] > scene.size[1])
+                    entry.fail("at",
+                               "[" + format_number(p[0]) + ", " + format_number(p[1]) +
+                                   "] lies outside the plate",
+                               "0 <= x <= " + format_number(scene.size[0]) +
+                                   ", 0 <= y <= " + format_number(scene.size[1]) + " (m)");
+            }
+            std::ranges::copy(at.value, probe.at);
+            probe.on_plate = at.components == 2;
             scene.probes.push_back(probe);
         }
     }
@@ -657,10 +1022,14 @@ class SceneReader {
                                 : render::Projection::orthographic;
         const auto target = keys_.optional_vector<3>("camera.target");
         camera.auto_target = !target;
-        // Without a target the renderer centres its view near the plate's centre, which stands
-        // in for it in the look-at checks below.
-        const std::array<double, 3> plate_centre{scene.size[0] / 2, scene.size[1] / 2, 0.0};
-        std::ranges::copy(target.value_or(plate_centre), camera.target);
+        // Without a target the renderer centres its view near the shell's centre; the plate's
+        // centre (or the placement's origin for other geometries) stands in for it in the
+        // look-at checks below.
+        std::array<double, 3> centre{scene.shell.translate[0], scene.shell.translate[1],
+                                     scene.shell.translate[2]};
+        if (scene.shell.kind == GeometryKind::rectangle)
+            centre = {scene.size[0] / 2, scene.size[1] / 2, 0.0};
+        std::ranges::copy(target.value_or(centre), camera.target);
 
         const auto position = keys_.optional_vector<3>("camera.position");
         const std::string up_rule = allowed_values(key_spec(scene_key_table(), "camera.up"));

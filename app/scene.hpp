@@ -9,6 +9,7 @@
 
 #include "render/renderer.hpp"
 
+#include <array>
 #include <optional>
 #include <string>
 #include <variant>
@@ -16,17 +17,65 @@
 
 namespace hmps {
 
+// Which masters an entry acts on: exactly one of these, checked against the built geometry by
+// build_setup().
+struct Plane {
+    double point[3] = {0, 0, 0};
+    double normal[3] = {0, 0, 1}; // unit
+};
+struct Selection {
+    std::optional<Edge> edge;            // rectangles only
+    std::optional<Box> box;              // bounds inclusive; [x, y] corners span all z
+    std::optional<Plane> plane;          // masters near the plane
+    std::optional<std::array<double, 3>> at; // the nearest master
+    bool at_on_plate = false; // `at` was [x, y]: a rectangle's own plate coordinates
+};
+
+enum class ConstraintKind { clamp, pin, free, symmetry, diaphragm, prescribed };
+
 struct ConstraintSpec {
-    Support support = Support::clamp;
-    std::optional<Edge> edge; // exactly one of edge and box
-    std::optional<Box> box;   // z bounds span all z
-    std::string label;        // "constraint[1]", for messages
-    std::string location;     // "FILE:LINE:COL" of the entry, for checks made after reading
+    ConstraintKind kind = ConstraintKind::clamp;
+    Selection selection;
+    double normal[3] = {0, 0, 1}; // symmetry, diaphragm: unit
+    // prescribed:
+    double velocity[3] = {0, 0, 0}; // m/s
+    Ramp ramp;
+    double stop = -1.0; // s; negative: never
+    bool hold_director = false;
+    std::string label;    // "constraint[1]", for messages
+    std::string location; // "FILE:LINE:COL" of the entry, for checks made after reading
+};
+
+enum class LoadType { gravity, surface, pressure, point, line, moment };
+
+struct LoadEntry {
+    LoadType type = LoadType::gravity;
+    double vector[3] = {0, 0, 0}; // acceleration, traction, force or moment
+    double pressure = 0.0;        // Pa
+    Selection selection;          // point, line, moment
+    Ramp ramp;
+    std::string label, location;
 };
 
 struct ProbeSpec {
     std::string name;
-    double at[2] = {0, 0}; // reference coordinates (m)
+    double at[3] = {0, 0, 0}; // reference coordinates (m)
+    bool on_plate = false;    // given as [x, y]: a rectangle's own plate coordinates
+};
+
+enum class GeometryKind { rectangle, cylinder, sphere_cap, hemisphere, mesh };
+
+struct ShellSpec {
+    GeometryKind kind = GeometryKind::rectangle;
+    double radius = 0.0, length = 0.0;
+    double angle = 0.0;                   // cylinder arc (rad)
+    double extent = 0.0, hole = 0.0;      // sphere: polar angles (rad)
+    double azimuth = 0.0;                 // sphere (rad)
+    std::string mesh_file;                // resolved against the scene file's directory
+    double mesh_scale = 1.0;
+    double translate[3] = {0, 0, 0};      // m
+    double rotation[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}; // row-major placement rotation
+    std::string location;                 // "FILE:LINE:COL" of shell.file, for mesh errors
 };
 
 struct RestStart {};
@@ -39,7 +88,7 @@ struct UniformStart {
 struct SpinStart {
     double rate = 0.0;            // rad/s
     double axis[3] = {0, 0, 1};   // unit
-    double center[3] = {0, 0, 0}; // m
+    std::optional<std::array<double, 3>> center; // m; nullopt: reference bounding-box centre
 };
 using InitialCondition =
     std::variant<RestStart, CantileverModeStart, UniformStart, SpinStart, RandomPerturbation>;
@@ -59,14 +108,19 @@ struct Scene {
     std::string name;
     double duration = 0.0; // s
 
-    double size[2] = {0, 0}; // m
-    double spacing = 0.0;    // requested (m)
-    double thickness = 0.0;  // m
+    bool static_solve = false;             // scene.static
+    double static_tolerance = 1e-6;        // relative residual
+    long long static_max_iterations = 0;   // steps
+
+    ShellSpec shell;
+    double size[2] = {0, 0};        // rectangle side lengths (m)
+    double spacing = 0.0;           // requested (m); 0 for meshes
+    double thickness = 0.0;         // m
     Material material;
 
-    Rotations rotations = Rotations::small;
+    Rotations rotations = Rotations::finite;
     double theta_max = 0.0; // rad
-    bool rotary_inertia_scaling = false;
+    std::optional<bool> rotary_inertia_scaling; // nullopt: "auto" (on when h < spacing)
 
     double safety = 0.0;        // fraction of the stable step
     double energy_growth = 0.0; // fraction of the initial total energy
@@ -74,6 +128,11 @@ struct Scene {
     double output_interval = 0; // s; 0 = automatic
 
     std::vector<ConstraintSpec> constraints; // in file order: later entries win
+    std::vector<LoadEntry> loads;
+    DampingSettings damping;
+    std::vector<Obstacle> obstacles;
+    ContactSettings contact;
+    SelfContactSettings self_contact;
     InitialCondition initial;
     std::vector<ProbeSpec> probes;
     RenderSettings render;

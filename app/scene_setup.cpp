@@ -2,11 +2,18 @@
 
 #include "errors.hpp"
 #include "number_format.hpp"
+#include "obj_reader.hpp"
 
+#include "engine/curved_geometry.hpp"
 #include "engine/diagnostics.hpp"
 #include "engine/initial.hpp"
 #include "engine/integrator.hpp"
+#include "engine/mesh_geometry.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
 #include <stdexcept>
 #include <type_traits>
 #include <variant>
@@ -14,32 +21,224 @@
 namespace hmps {
 namespace {
 
-std::vector<int> selected_masters(const ShellGeometry& geometry, const ConstraintSpec& constraint) {
-    if (constraint.edge) return select_edge(geometry, *constraint.edge);
-    // Box corners are written in decimal, lattice coordinates are computed: widen by a
-    // round-off margin so a box drawn exactly on a lattice line keeps that line.
-    Box box = *constraint.box;
-    const double margin = 1e-9 * geometry.spacing;
-    for (int i = 0; i < 2; ++i) {
-        box.lo[i] -= margin;
-        box.hi[i] += margin;
-    }
-    return select_box(geometry, box);
+RectangleSpec rectangle_spec(const Scene& scene) {
+    RectangleSpec rectangle;
+    rectangle.size_x = scene.size[0];
+    rectangle.size_y = scene.size[1];
+    rectangle.spacing = scene.spacing;
+    return rectangle;
 }
 
-std::vector<Support> supports(const ShellGeometry& geometry, const Scene& scene) {
-    std::vector<Support> support(static_cast<std::size_t>(geometry.masters()), Support::free);
-    for (const ConstraintSpec& constraint : scene.constraints) {
-        const std::vector<int> masters = selected_masters(geometry, constraint);
+ShellGeometry mesh_geometry(const Scene& scene) {
+    const ShellSpec& shell = scene.shell;
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(shell.mesh_file, error))
+        throw InputError(shell.location + ": shell.file: cannot read mesh file " +
+                         shell.mesh_file + ": " +
+                         (std::filesystem::exists(shell.mesh_file, error) ? "not a regular file"
+                                                                          : "no such file") +
+                         "; allowed: an OBJ file, relative to the scene file's directory");
+    ObjMesh mesh = read_obj(shell.mesh_file);
+    for (double& x : mesh.vertices)
+        x *= shell.mesh_scale;
+    try {
+        return make_mesh(mesh.vertices, mesh.triangles);
+    } catch (const std::invalid_argument& reason) {
+        throw InputError(shell.location + ": shell.file: " + shell.mesh_file + ": " +
+                         reason.what() + "; allowed: a manifold triangle mesh, every vertex in "
+                                         "a face, no degenerate triangles");
+    }
+}
+
+// The shell before placement: a rectangle's own plate coordinates.
+ShellGeometry unplaced_geometry(const Scene& scene) {
+    const ShellSpec& shell = scene.shell;
+    switch (shell.kind) {
+    case GeometryKind::rectangle:
+        return make_rectangle(rectangle_spec(scene));
+    case GeometryKind::cylinder:
+        return make_cylinder({.radius = shell.radius,
+                              .length = shell.length,
+                              .angle = shell.angle,
+                              .spacing = scene.spacing});
+    case GeometryKind::sphere_cap:
+    case GeometryKind::hemisphere:
+        return make_sphere_cap({.radius = shell.radius,
+                                .hole = shell.hole,
+                                .extent = shell.extent,
+                                .azimuth = shell.azimuth,
+                                .spacing = scene.spacing});
+    case GeometryKind::mesh:
+        return mesh_geometry(scene);
+    }
+    return {};
+}
+
+// A point given in a rectangle's plate coordinates, [x, y, 0], as a reference position.
+std::array<double, 3> placed_point(const Scene& scene, const double* plate) {
+    const double* r = scene.shell.rotation;
+    std::array<double, 3> x{};
+    for (int k = 0; k < 3; ++k)
+        x[k] = r[3 * k] * plate[0] + r[3 * k + 1] * plate[1] + r[3 * k + 2] * plate[2] +
+               scene.shell.translate[k];
+    return x;
+}
+
+int nearest(const ShellGeometry& geometry, const std::array<double, 3>& point) {
+    int best = 0;
+    double best_distance = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < geometry.masters(); ++i) {
+        const double* x = &geometry.position[3 * static_cast<std::size_t>(i)];
+        const double d = std::hypot(x[0] - point[0], x[1] - point[1], x[2] - point[2]);
+        if (d < best_distance) best = i, best_distance = d;
+    }
+    return best;
+}
+
+double bounding_diagonal(const ShellGeometry& geometry) {
+    double lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) {
+        lo[k] = std::numeric_limits<double>::infinity();
+        hi[k] = -lo[k];
+    }
+    for (std::size_t i = 0; i < geometry.position.size(); ++i) {
+        lo[i % 3] = std::min(lo[i % 3], geometry.position[i]);
+        hi[i % 3] = std::max(hi[i % 3], geometry.position[i]);
+    }
+    return std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+}
+
+// The selected masters; `plate` is the rectangle before placement (edges are its sides).
+std::vector<int> selected_masters(const Scene& scene, const ShellGeometry& geometry,
+                                  const ShellGeometry* plate, const Selection& selection) {
+    if (selection.edge) return select_edge(*plate, *selection.edge);
+    if (selection.box) {
+        // Box corners are written in decimal, lattice coordinates are computed: widen by a
+        // round-off margin so a box drawn exactly on a lattice line keeps that line.
+        Box box = *selection.box;
+        const double margin = 1e-9 * geometry.spacing;
+        for (int i = 0; i < 3; ++i) {
+            box.lo[i] -= margin;
+            box.hi[i] += margin;
+        }
+        return select_box(geometry, box);
+    }
+    if (selection.plane) {
+        const Plane& plane = *selection.plane;
+        const double tolerance = 1e-6 * bounding_diagonal(geometry) + 1e-3 * geometry.spacing;
+        std::vector<int> masters;
+        for (int i = 0; i < geometry.masters(); ++i) {
+            const double* x = &geometry.position[3 * static_cast<std::size_t>(i)];
+            double distance = 0.0;
+            for (int k = 0; k < 3; ++k)
+                distance += (x[k] - plane.point[k]) * plane.normal[k];
+            if (std::abs(distance) <= tolerance) masters.push_back(i);
+        }
+        return masters;
+    }
+    const std::array<double, 3> at =
+        selection.at_on_plate ? placed_point(scene, selection.at->data()) : *selection.at;
+    return {nearest(geometry, at)};
+}
+
+struct Selector {
+    const Scene& scene;
+    const ShellGeometry& geometry;
+    const ShellGeometry* plate;
+
+    std::vector<int> operator()(const Selection& selection, const std::string& location,
+                                const std::string& label) const {
+        std::vector<int> masters = selected_masters(scene, geometry, plate, selection);
         if (masters.empty())
-            throw InputError(constraint.location + ": " + constraint.label +
-                             ": selects no master; allowed: an edge or a box containing at "
+            throw InputError(location + ": " + label +
+                             ": selects no master; allowed: an edge, box or plane containing at "
                              "least one master (spacing " +
                              format_number(geometry.spacing) + " m)");
-        for (int master : masters)
-            support[static_cast<std::size_t>(master)] = constraint.support;
+        return masters;
+    }
+};
+
+std::vector<Support> supports(const Selector& select, const Scene& scene) {
+    std::vector<Support> support(static_cast<std::size_t>(select.geometry.masters()),
+                                 Support::free);
+    for (const ConstraintSpec& constraint : scene.constraints) {
+        Support kind;
+        switch (constraint.kind) {
+        case ConstraintKind::clamp:
+            kind = Support::clamp;
+            break;
+        case ConstraintKind::pin:
+            kind = Support::pin;
+            break;
+        case ConstraintKind::free:
+            kind = Support::free;
+            break;
+        default:
+            continue;
+        }
+        for (int master : select(constraint.selection, constraint.location, constraint.label))
+            support[static_cast<std::size_t>(master)] = kind;
     }
     return support;
+}
+
+// PLACEHOLDER until the engine has LoadKind::moment (merged from the moment-load branch):
+// replace this function's body with the LoadSpec of a moment load.
+LoadSpec moment_load(const LoadEntry& entry, const std::vector<int>& /*masters*/) {
+    throw InputError(entry.location + ": " + entry.label +
+                     ": type \"moment\" is not available yet in this build; allowed: "
+                     "gravity, surface, pressure, point, line");
+}
+
+std::vector<LoadSpec> loads(const Selector& select, const Scene& scene) {
+    std::vector<LoadSpec> specs;
+    for (const LoadEntry& entry : scene.loads) {
+        std::vector<int> masters;
+        if (entry.type == LoadType::point || entry.type == LoadType::line ||
+            entry.type == LoadType::moment)
+            masters = select(entry.selection, entry.location, entry.label);
+        if (entry.type == LoadType::moment) {
+            specs.push_back(moment_load(entry, masters));
+            continue;
+        }
+        if (entry.type == LoadType::line && masters.size() < 2)
+            throw InputError(entry.location + ": " + entry.label +
+                             ": a line load selects only 1 master; allowed: a selection of at "
+                             "least 2 masters along a line (edge, box or plane)");
+        LoadSpec spec;
+        constexpr LoadKind kinds[] = {LoadKind::gravity, LoadKind::surface, LoadKind::pressure,
+                                      LoadKind::point, LoadKind::line};
+        spec.kind = kinds[static_cast<int>(entry.type)];
+        std::copy_n(entry.vector, 3, spec.vector);
+        spec.pressure = entry.pressure;
+        spec.masters = std::move(masters);
+        spec.ramp = entry.ramp;
+        specs.push_back(std::move(spec));
+    }
+    return specs;
+}
+
+void apply_partial_and_prescribed(const Selector& select, const Scene& scene,
+                                  ModelSettings& settings) {
+    for (const ConstraintSpec& constraint : scene.constraints) {
+        if (constraint.kind == ConstraintKind::symmetry ||
+            constraint.kind == ConstraintKind::diaphragm) {
+            PartialSupportSpec spec;
+            spec.kind = constraint.kind == ConstraintKind::symmetry ? PartialKind::symmetry
+                                                                    : PartialKind::diaphragm;
+            std::copy_n(constraint.normal, 3, spec.normal);
+            spec.masters = select(constraint.selection, constraint.location, constraint.label);
+            settings.partial_supports.push_back(std::move(spec));
+        } else if (constraint.kind == ConstraintKind::prescribed) {
+            PrescribedMotionSpec spec;
+            spec.masters = select(constraint.selection, constraint.location, constraint.label);
+            std::copy_n(constraint.velocity, 3, spec.velocity);
+            spec.ramp = constraint.ramp;
+            spec.stop = constraint.stop;
+            spec.hold_director = constraint.hold_director;
+            settings.prescribed.push_back(std::move(spec));
+        }
+    }
 }
 
 void apply_initial_condition(const Scene& scene, const Model& model, State& state) {
@@ -54,7 +253,20 @@ void apply_initial_condition(const Scene& scene, const Model& model, State& stat
             } else if constexpr (std::is_same_v<Start, SpinStart>) {
                 const double omega[3] = {start.rate * start.axis[0], start.rate * start.axis[1],
                                          start.rate * start.axis[2]};
-                set_rigid_spin(model, state, omega, start.center);
+                double center[3] = {0, 0, 0};
+                if (start.center) {
+                    std::copy_n(start.center->data(), 3, center);
+                } else { // the centre of the reference bounding box
+                    for (int k = 0; k < 3; ++k) {
+                        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+                        for (int i = 0; i < model.masters; ++i) {
+                            lo = std::min(lo, model.reference_position[3 * i + k]);
+                            hi = std::max(hi, model.reference_position[3 * i + k]);
+                        }
+                        center[k] = 0.5 * (lo + hi);
+                    }
+                }
+                set_rigid_spin(model, state, omega, center);
             } else if constexpr (std::is_same_v<Start, RandomPerturbation>) {
                 add_random_perturbation(model, state, start);
             }
@@ -64,24 +276,48 @@ void apply_initial_condition(const Scene& scene, const Model& model, State& stat
 
 } // namespace
 
-Setup build_setup(const Scene& scene) {
-    RectangleSpec rectangle;
-    rectangle.size_x = scene.size[0];
-    rectangle.size_y = scene.size[1];
-    rectangle.spacing = scene.spacing;
+std::string rotary_inertia_reason(const Scene& scene, const Model& model) {
+    if (scene.rotary_inertia_scaling) return "set in the scene";
+    return model.thickness < model.spacing ? "auto: h < spacing" : "auto: h >= spacing";
+}
 
+ShellGeometry build_geometry(const Scene& scene) {
+    ShellGeometry geometry;
+    try {
+        geometry = unplaced_geometry(scene);
+    } catch (const std::invalid_argument& error) {
+        throw InputError(scene.file + ": shell: " + error.what());
+    }
+    place(geometry, scene.shell.rotation, scene.shell.translate);
+    return geometry;
+}
+
+Setup build_setup(const Scene& scene) {
     ModelSettings settings;
     settings.thickness = scene.thickness;
     settings.material = scene.material;
     settings.rotations = scene.rotations;
-    settings.rotary_inertia_scaling = scene.rotary_inertia_scaling;
     settings.small_rotation_bound = scene.theta_max;
+    settings.damping = scene.damping;
+    settings.obstacles = scene.obstacles;
+    settings.contact = scene.contact;
+    settings.self_contact = scene.self_contact;
 
     Setup setup;
-    setup.lattice = rectangle_lattice(rectangle);
+    const bool rectangle = scene.shell.kind == GeometryKind::rectangle;
+    if (rectangle) setup.lattice = rectangle_lattice(rectangle_spec(scene));
+    const ShellGeometry geometry = build_geometry(scene);
+    std::optional<ShellGeometry> plate;
+    if (rectangle) plate = make_rectangle(rectangle_spec(scene));
+    const Selector select{scene, geometry, plate ? &*plate : nullptr};
+
+    // "auto": scaled exactly when rotation would otherwise limit the step (h < dx).
+    settings.rotary_inertia_scaling =
+        scene.rotary_inertia_scaling.value_or(scene.thickness < geometry.spacing);
+    settings.support = supports(select, scene);
+    settings.loads = loads(select, scene);
+    apply_partial_and_prescribed(select, scene, settings);
     try {
-        const ShellGeometry geometry = make_rectangle(rectangle);
-        settings.support = supports(geometry, scene);
         setup.model = build_model(geometry, settings);
     } catch (const std::invalid_argument& error) {
         // The reader's checks should leave nothing for the engine to reject; if they do not,
@@ -92,10 +328,13 @@ Setup build_setup(const Scene& scene) {
     apply_initial_condition(scene, setup.model, setup.state);
 
     for (const ProbeSpec& spec : scene.probes) {
-        const double point[3] = {spec.at[0], spec.at[1], 0.0};
+        const std::array<double, 3> point =
+            spec.on_plate ? placed_point(scene, spec.at)
+                                           : std::array<double, 3>{spec.at[0], spec.at[1],
+                                                                   spec.at[2]};
         Probe probe;
         probe.name = spec.name;
-        probe.master = nearest_master(setup.model, point);
+        probe.master = nearest_master(setup.model, point.data());
         for (int i = 0; i < 3; ++i)
             probe.reference[i] =
                 setup.model.reference_position[3 * static_cast<std::size_t>(probe.master) + i];

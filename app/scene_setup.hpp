@@ -1,10 +1,12 @@
-// Scene -> engine: the reference geometry, supports, model, initial state, probes and step.
+// Scene -> engine: the reference geometry, supports, loads, model, initial state, probes and
+// step.
 #pragma once
 
 #include "scene.hpp"
 
 #include "engine/state.hpp"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,13 +23,22 @@ struct Setup {
     Model model;
     State state; // the initial condition applied, forces computed
     std::vector<Probe> probes;
-    RectangleLattice lattice; // cells and actual steps, after rounding the requested spacing
-    double dt_stable = 0.0;   // s
-    double dt = 0.0;          // scene.safety * dt_stable
+    // Rectangles: cells and actual steps, after rounding the requested spacing; all zero for
+    // other geometries.
+    RectangleLattice lattice;
+    double dt_stable = 0.0; // s
+    double dt = 0.0;        // scene.safety * dt_stable
 };
 
-// Throws InputError for inconsistencies only the built geometry reveals (a constraint that
+// The reference surface of the scene's shell, placed (translate, rotate). Throws InputError for
+// a mesh file that cannot be read or is malformed.
+ShellGeometry build_geometry(const Scene& scene);
+
+// Throws InputError for inconsistencies only the built geometry reveals (a selection that
 // selects no master, settings build_model() rejects).
 Setup build_setup(const Scene& scene);
+
+// Why rotary inertia scaling is on or off: "auto: h < spacing" or "set in the scene".
+std::string rotary_inertia_reason(const Scene& scene, const Model& model);
 
 } // namespace hmps

@@ -72,8 +72,8 @@ TEST_CASE("the cantilever scene reads as the seed's case", "[scene]") {
     CHECK(scene.rotations == Rotations::small);
     CHECK(scene.safety == 0.9);
     REQUIRE(scene.constraints.size() == 1);
-    CHECK(scene.constraints[0].support == Support::clamp);
-    CHECK(scene.constraints[0].edge == Edge::x_min);
+    CHECK(scene.constraints[0].kind == ConstraintKind::clamp);
+    CHECK(scene.constraints[0].selection.edge == Edge::x_min);
     REQUIRE(std::holds_alternative<CantileverModeStart>(scene.initial));
     CHECK(std::get<CantileverModeStart>(scene.initial).tip_velocity == 0.01);
     REQUIRE(scene.probes.size() == 1);
@@ -88,9 +88,13 @@ TEST_CASE("absent keys take the registry's defaults", "[scene]") {
     const Scene scene = loaded(minimal, {}, "my_plate.toml");
     CHECK(scene.name == "my_plate"); // the file stem
     CHECK(scene.duration == 10.0);
-    CHECK(scene.rotations == Rotations::small);
+    CHECK(scene.rotations == Rotations::finite);
     CHECK(scene.theta_max == 0.3);
-    CHECK_FALSE(scene.rotary_inertia_scaling);
+    CHECK_FALSE(scene.rotary_inertia_scaling); // "auto"
+    CHECK_FALSE(scene.static_solve);
+    CHECK(scene.shell.kind == GeometryKind::rectangle);
+    CHECK(scene.loads.empty());
+    CHECK(scene.damping.mass == 0.0);
     CHECK(scene.safety == 0.9);
     CHECK(scene.energy_growth == 0.05);
     CHECK(scene.check_interval == 10);
@@ -117,8 +121,7 @@ TEST_CASE("initial conditions read their own keys", "[scene]") {
         CHECK(spin.rate == 2.0);
         CHECK(spin.axis[1] == Approx(0.6));
         CHECK(spin.axis[2] == Approx(0.8));
-        CHECK(spin.center[0] == 5.0);
-        CHECK(spin.center[1] == 5.0);
+        CHECK_FALSE(spin.center); // the reference bounding box's centre, found by the setup
     }
     SECTION("uniform") {
         const Scene scene =
@@ -337,7 +340,7 @@ TEST_CASE("overrides from --set change values before validation", "[scene][overr
                                                 "constraint[0].type=pin", "probe[0].at=[5, 2.5]"});
         CHECK(scene.spacing == 2.0);
         CHECK(scene.rotations == Rotations::finite);
-        CHECK(scene.constraints[0].support == Support::pin);
+        CHECK(scene.constraints[0].kind == ConstraintKind::pin);
         CHECK(scene.probes[0].at[0] == 5.0);
         CHECK(scene.probes[0].at[1] == 2.5);
     }
