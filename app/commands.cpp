@@ -6,12 +6,14 @@
 #include "output.hpp"
 #include "png_frames.hpp"
 #include "recorder.hpp"
+#include "scene_setup.hpp"
 #include "session.hpp"
 #include "summary.hpp"
 #include "vtk_output.hpp"
 
 #include <omp.h>
 
+#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -90,10 +92,83 @@ std::string frames_text(const RecordingStatistics& statistics, const std::string
            " frames/s)\n";
 }
 
+// `hmps run` of a scene with scene.static = true: dynamic relaxation to equilibrium instead of a
+// run in time; outputs as for a run, with the solve's statistics in the summary.
+int execute_static(const CommandOptions& options, const Console& console, const Scene& scene) {
+    if (options.until)
+        throw InputError("--until: " + scene.file +
+                         " is a static solve (scene.static = true), which has no end time; "
+                         "allowed: --until only for scenes run in time");
+    const fs::path directory = options.out.value_or("out/" + scene.name);
+    prepare_output_directory(directory);
+    std::unique_ptr<VtkSeries> vtk;
+    if (options.vtk) {
+        prepare_output_directory(*options.vtk, "--vtk");
+        vtk = std::make_unique<VtkSeries>(*options.vtk, scene.name);
+    }
+    Setup setup = build_setup(scene);
+    RunSettings settings;
+    settings.dt = setup.dt;
+    settings.output_interval = 1.0; // a run that never steps samples only its ends
+    settings.check_interval = scene.check_interval;
+    settings.energy_growth = scene.energy_growth;
+    settings.safety = scene.safety;
+    Run run(std::move(setup.model), std::move(setup.state), std::move(setup.probes), settings);
+    if (vtk) vtk->write(run.state().time, vtk_polydata(run.model(), run.state()));
+
+    RelaxationSettings relaxation;
+    relaxation.dt = setup.dt;
+    relaxation.tolerance = scene.static_tolerance;
+    relaxation.max_steps = scene.static_max_iterations;
+    RunFacts facts;
+    facts.lattice = setup.lattice;
+    facts.dt_stable = setup.dt_stable;
+    facts.threads = omp_get_max_threads();
+    facts.static_tolerance = scene.static_tolerance;
+    const auto start = std::chrono::steady_clock::now();
+    try {
+        facts.relaxation = run.relax(relaxation);
+        if (!facts.relaxation->converged)
+            facts.failure = "static solve did not converge in " +
+                            std::to_string(facts.relaxation->steps) + " iterations (residual " +
+                            format_number(facts.relaxation->residual, "%.3g") + ", tolerance " +
+                            format_number(scene.static_tolerance, "%.3g") +
+                            "); raise static.max_iterations or static.tolerance";
+    } catch (const NumericalFailure& failure) {
+        facts.failure = failure.what();
+    }
+    facts.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    facts.end_time = run.state().time;
+    if (vtk) vtk->write(run.state().time, vtk_polydata(run.model(), run.state()));
+
+    const RunSummary summary = summarize_run(scene, run, facts);
+    if (!summary.ok) console.err << "hmps: numerical failure: " << summary.message << "\n";
+    write_run_outputs(directory, run.timeseries(), summary);
+    if (options.quiet) return summary.ok ? exit_ok : exit_numerical_failure;
+    console.out << summary_text(summary);
+    if (vtk)
+        console.out << "  " << vtk->files() << " VTK files and "
+                    << (vtk->directory() / vtk->collection_file()).string() << "\n";
+    console.out << "  outputs in " << directory.string() << "\n";
+    return summary.ok ? exit_ok : exit_numerical_failure;
+}
+
+// render and record draw a run in time, which a static scene does not have.
+void require_time_run(const Session& session, const std::string& command) {
+    if (session.scene().static_solve)
+        throw InputError(session.scene().file + ": scene.static: hmps " + command +
+                         " draws a run in time; allowed: hmps run for a static solve, or "
+                         "--set scene.static=false --set scene.duration=T");
+}
+
 } // namespace
 
 int execute_run(const CommandOptions& options, const Console& console) {
     set_threads(options);
+    {
+        const Scene scene = load_scene(options.scene, options.overrides);
+        if (scene.static_solve) return execute_static(options, console, scene);
+    }
     Session session(options.scene, options.overrides, options.until);
     const fs::path directory = run_output_directory(options, session);
     const std::unique_ptr<VtkSeries> vtk = vtk_series(options, session);
@@ -109,6 +184,7 @@ int execute_run(const CommandOptions& options, const Console& console) {
 int execute_render(const CommandOptions& options, const Console& console) {
     set_drawing_threads(options);
     Session session(options.scene, options.overrides, options.until);
+    require_time_run(session, "render");
     const fs::path directory = run_output_directory(options, session);
     prepare_output_directory(*options.frames, "--frames");
     const std::unique_ptr<VtkSeries> vtk = vtk_series(options, session);
@@ -125,6 +201,7 @@ int execute_render(const CommandOptions& options, const Console& console) {
 int execute_record(const CommandOptions& options, const Console& console) {
     set_drawing_threads(options);
     Session session(options.scene, options.overrides, options.until);
+    require_time_run(session, "record");
     const fs::path directory = run_output_directory(options, session);
     const std::unique_ptr<VtkSeries> vtk = vtk_series(options, session);
     const RenderSettings& settings = session.scene().render;
@@ -152,6 +229,7 @@ int execute_snapshot(const CommandOptions& options, const Console& console) {
     // t = 0 nothing runs and the scene's duration serves.
     Session session(options.scene, options.overrides,
                     time > 0.0 ? std::optional<double>(time) : std::nullopt);
+    if (time > 0.0) require_time_run(session, "snapshot --time");
     prepare_parent_directory(*options.output);
     if (time > 0.0 && !record(session, every(time / progress_slices, time), {}, console)) {
         console.err << "hmps: numerical failure: " << session.failure() << "\n";

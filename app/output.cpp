@@ -38,13 +38,19 @@ std::string summary_json(const RunSummary& s) {
     json.key("slaves").value(s.slaves);
     json.key("spacing").value(s.spacing);
     json.key("spacing_requested").value(s.spacing_requested);
-    json.key("cells").begin_array().value(s.cells[0]).value(s.cells[1]).end_array();
+    json.key("geometry").value(s.geometry);
+    json.key("cells");
+    if (s.cells[0] > 0) // rectangles only
+        json.begin_array().value(s.cells[0]).value(s.cells[1]).end_array();
+    else
+        json.null();
     json.key("steps").value(s.steps);
     json.key("dt").value(s.dt);
     json.key("dt_stable").value(s.dt_stable);
     json.key("safety").value(s.safety);
     json.key("rotations").value(s.rotations);
     json.key("rotary_inertia_scaling").value(s.rotary_inertia_scaling);
+    json.key("rotary_inertia_reason").value(s.rotary_inertia_reason);
     json.key("threads").value(s.threads);
     json.key("duration").value(s.duration);
     json.key("time_reached").value(s.time_reached);
@@ -52,6 +58,17 @@ std::string summary_json(const RunSummary& s) {
     json.key("master_steps_per_s").value(s.master_steps_per_s);
     json.key("energy_rel_error_max").value(s.energy_rel_error_max);
     json.key("energy_initial").value(s.energy_initial);
+    json.key("external_work").value(s.external_work);
+    json.key("dissipated").value(s.dissipated);
+    if (const auto& r = s.static_solve) {
+        json.key("static").begin_object();
+        json.key("converged").value(r->converged);
+        json.key("iterations").value(r->iterations);
+        json.key("resets").value(r->resets);
+        json.key("residual").value(r->residual);
+        json.key("tolerance").value(r->tolerance);
+        json.end_object();
+    }
     json.key("probes").begin_object();
     for (const ProbeSummary& p : s.probes) {
         json.key(p.name).begin_object();

@@ -6,6 +6,7 @@
 #include "engine/diagnostics.hpp"
 #include "engine/integrator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace hmps {
@@ -27,11 +28,17 @@ Run::Run(Model model, State state, std::vector<Probe> probes, const RunSettings&
                            "angular_x",
                            "angular_y",
                            "angular_z",
-                           "max_rotation"};
+                           "max_rotation",
+                           "contact",
+                           "external_work",
+                           "dissipated"};
     for (const Probe& probe : probes_)
         for (const char* axis : {"_ux", "_uy", "_uz"})
             timeseries_.columns.push_back(probe.name + axis);
-    initial_energy_ = energies(model_, state_).total();
+    const Energies e = energies(model_, state_);
+    initial_energy_ = e.total();
+    initial_balance_ = e.balance();
+    update_energy_scale(e);
     record_step();
     record_sample();
     samples_taken_ = 1;
@@ -82,21 +89,44 @@ void Run::record_step() {
     }
 }
 
-double Run::energy_error(double total) const {
-    return initial_energy_ == 0.0 ? 0.0
-                                  : std::abs(total - initial_energy_) / std::abs(initial_energy_);
+void Run::update_energy_scale(const Energies& e) {
+    energy_scale_ = std::max({energy_scale_, std::abs(initial_energy_), std::abs(e.external_work),
+                              std::abs(e.dissipated)});
+}
+
+double Run::energy_error(const Energies& e) const {
+    const double scale = std::max({energy_scale_, std::abs(e.external_work), std::abs(e.dissipated)});
+    return scale == 0.0 ? 0.0 : std::abs(e.balance() - initial_balance_) / scale;
+}
+
+RelaxationResult Run::relax(const RelaxationSettings& settings) {
+    if (!initial_state_checked_) {
+        initial_state_checked_ = true;
+        check();
+    }
+    const RelaxationResult result = relax_to_static(model_, state_, settings);
+    record_step();
+    record_sample();
+    const Health health = check_health(model_, state_);
+    if (health.trouble == Trouble::not_finite)
+        fail("non-finite state at " + master_text(health.master) +
+             " in the static solve: lower time.safety (now " + format_number(settings_.safety) +
+             ")");
+    return result;
 }
 
 void Run::record_sample() {
     const Energies e = energies(model_, state_);
     const Momenta p = momenta(model_, state_);
-    const double error = energy_error(e.total());
+    update_energy_scale(e);
+    const double error = energy_error(e);
     max_energy_error_ = std::max(max_energy_error_, error);
     std::vector<double>& row = timeseries_.values;
     for (double value :
          {state_.time, e.kinetic_translational, e.kinetic_rotational, e.membrane, e.shear,
           e.bending, e.total(), error, p.linear[0], p.linear[1], p.linear[2], p.angular[0],
-          p.angular[1], p.angular[2], max_rotation(model_, state_).value})
+          p.angular[1], p.angular[2], max_rotation(model_, state_).value, e.contact,
+          e.external_work, e.dissipated})
         row.push_back(value);
     for (const Probe& probe : probes_) {
         double u[3];
@@ -117,10 +147,11 @@ void Run::check() {
              " passed the small-rotation model's bound model.theta_max = " +
              format_number(model_.small_rotation_bound) +
              " rad; use model.rotations = \"finite\" or a smaller load");
-    const double total = energies(model_, state_).total();
-    const double error = energy_error(total);
+    const Energies e = energies(model_, state_);
+    update_energy_scale(e);
+    const double error = energy_error(e);
     max_energy_error_ = std::max(max_energy_error_, error);
-    if (initial_energy_ > 0.0 && error > settings_.energy_growth) {
+    if (error > settings_.energy_growth) {
         // The fastest master is where a growing instability shows first.
         int fastest = 0;
         double fastest_speed = -1.0;
@@ -129,8 +160,10 @@ void Run::check() {
             const double speed = std::hypot(v[0], v[1], v[2]);
             if (speed > fastest_speed) fastest = i, fastest_speed = speed;
         }
-        fail("total energy drifted by " + format_number(100.0 * error) + " % of the initial " +
-             format_number(initial_energy_) + " J (limit checks.energy_growth = " +
+        fail("energy balance drifted by " + format_number(100.0 * error) + " % of " +
+             format_number(energy_scale_) +
+             " J (the largest of the initial energy and the external and dissipated work; "
+             "limit checks.energy_growth = " +
              format_number(settings_.energy_growth) + "), fastest at " + master_text(fastest) +
              "; lower time.safety (now " + format_number(settings_.safety) + ")");
     }

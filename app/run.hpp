@@ -5,7 +5,9 @@
 #include "scene_setup.hpp"
 #include "timeseries.hpp"
 
+#include "engine/diagnostics.hpp"
 #include "engine/state.hpp"
+#include "engine/static_solve.hpp"
 
 #include <vector>
 
@@ -15,7 +17,7 @@ struct RunSettings {
     double dt = 0.0;              // s, fixed for the whole run
     double output_interval = 0.0; // s between timeseries samples (> 0)
     int check_interval = 10;      // steps between health checks
-    double energy_growth = 0.05;  // largest accepted |E - E0| / |E0|
+    double energy_growth = 0.05;  // largest accepted energy-balance drift (see energy_error())
     double safety = 0.9;          // time.safety, named in failure messages
 };
 
@@ -41,6 +43,15 @@ class Run {
     long long steps_to_reach(double end_time) const;
     // Throws NumericalFailure when the current state is unhealthy or the energy drifted.
     void check();
+    // Static equilibrium by dynamic relaxation from the current state (its time advances
+    // through the loads' ramps); records the final state and checks its health.
+    RelaxationResult relax(const RelaxationSettings& settings);
+
+    // Drift of the energy balance (kinetic + strain + contact - external work + dissipated)
+    // since t = 0, relative to the largest of the initial total energy and the magnitudes of
+    // the external and dissipated work seen so far: a scene that starts at rest under a sudden
+    // load has no initial energy, but the loads' work sets the scale as soon as they act.
+    double energy_error(const Energies& e) const;
 
     const Model& model() const { return model_; }
     const State& state() const { return state_; }
@@ -49,14 +60,15 @@ class Run {
     const Timeseries& timeseries() const { return timeseries_; }
     const std::vector<double>& step_times() const { return step_times_; } // index = step
     const ProbeHistory& probe_history(std::size_t probe) const { return histories_[probe]; }
-    double initial_energy() const { return initial_energy_; }
+    double initial_energy() const { return initial_energy_; } // total at t = 0
+    double energy_scale() const { return energy_scale_; }     // J: energy_error's denominator
     double max_energy_error() const { return max_energy_error_; } // over checks and samples
 
   private:
     void advance_to_step(long long end_step);
     void record_step();
     void record_sample();
-    double energy_error(double total) const;
+    void update_energy_scale(const Energies& e);
     [[noreturn]] void fail(const std::string& what);
     std::string master_text(int master) const;
 
@@ -67,7 +79,7 @@ class Run {
     Timeseries timeseries_;
     std::vector<double> step_times_;
     std::vector<ProbeHistory> histories_;
-    double initial_energy_ = 0.0;
+    double initial_energy_ = 0.0, initial_balance_ = 0.0, energy_scale_ = 0.0;
     double max_energy_error_ = 0.0;
     long long samples_taken_ = 0;
     long long last_sample_step_ = -1;

@@ -132,9 +132,7 @@ render::FrameInfo Session::frame_info() const {
     info.time = state().time;
     info.step = state().step;
     info.energies = energies(run_->model(), state());
-    const double initial = run_->initial_energy();
-    info.energy_error =
-        initial == 0.0 ? 0.0 : std::abs(info.energies.total() - initial) / std::abs(initial);
+    info.energy_error = run_->energy_error(info.energies);
     info.steps_per_second =
         stepping_seconds_ > 0.0 ? static_cast<double>(state().step) / stepping_seconds_ : 0.0;
     for (const Probe& probe : run_->probes())

@@ -1,6 +1,7 @@
 #include "summary.hpp"
 
 #include "number_format.hpp"
+#include "scene_setup.hpp"
 
 #include "engine/diagnostics.hpp"
 
@@ -18,6 +19,9 @@ RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& fac
     summary.slaves = model.slaves;
     summary.spacing = model.spacing;
     summary.spacing_requested = scene.spacing;
+    constexpr const char* geometries[] = {"rectangle", "cylinder", "sphere_cap", "hemisphere",
+                                          "mesh"};
+    summary.geometry = geometries[static_cast<int>(scene.shell.kind)];
     summary.cells[0] = facts.lattice.cells_x;
     summary.cells[1] = facts.lattice.cells_y;
     summary.steps = run.state().step;
@@ -26,6 +30,7 @@ RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& fac
     summary.safety = scene.safety;
     summary.rotations = model.rotations == Rotations::small ? "small" : "finite";
     summary.rotary_inertia_scaling = model.rotary_inertia_scaled;
+    summary.rotary_inertia_reason = rotary_inertia_reason(scene, model);
     summary.threads = facts.threads;
     summary.duration = facts.end_time;
     summary.time_reached = run.state().time;
@@ -36,6 +41,12 @@ RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& fac
             : 0.0;
     summary.energy_rel_error_max = run.max_energy_error();
     summary.energy_initial = run.initial_energy();
+    summary.external_work = run.state().external_work;
+    summary.dissipated = run.state().dissipated;
+    if (facts.relaxation)
+        summary.static_solve = StaticSummary{facts.relaxation->converged, facts.relaxation->steps,
+                                             facts.relaxation->resets,
+                                             facts.relaxation->residual, facts.static_tolerance};
     for (std::size_t p = 0; p < run.probes().size(); ++p) {
         const Probe& probe = run.probes()[p];
         const ProbeHistory& history = run.probe_history(p);
@@ -55,14 +66,28 @@ RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& fac
 
 std::string summary_text(const RunSummary& s) {
     std::string text = s.scene + ": " + (s.ok ? "ok" : "FAILED: " + s.message) + "\n";
-    text += "  masters " + std::to_string(s.masters) + ", slaves " + std::to_string(s.slaves) +
-            ", " + std::to_string(s.cells[0]) + " x " + std::to_string(s.cells[1]) +
-            " cells, spacing " + format_number(s.spacing) + " m (requested " +
-            format_number(s.spacing_requested) + "), " + s.rotations + " rotations" +
-            (s.rotary_inertia_scaling ? ", rotary inertia scaled" : "") + "\n";
+    const std::string cells = s.geometry == "rectangle" ? ", " + std::to_string(s.cells[0]) +
+                                                              " x " + std::to_string(s.cells[1]) +
+                                                              " cells"
+                                                        : "";
+    const std::string requested =
+        s.spacing_requested > 0.0 ? " (requested " + format_number(s.spacing_requested) + ")"
+                                  : "";
+    text += "  " + s.geometry + ", masters " + std::to_string(s.masters) + ", slaves " +
+            std::to_string(s.slaves) + cells + ", spacing " + format_number(s.spacing) + " m" +
+            requested + ", " + s.rotations + " rotations, rotary inertia " +
+            (s.rotary_inertia_scaling ? "scaled" : "not scaled") + " (" +
+            s.rotary_inertia_reason + ")\n";
     text += "  steps " + std::to_string(s.steps) + ", dt " + format_number(s.dt) + " s (" +
             format_number(s.safety) + " x stable " + format_number(s.dt_stable) + " s), t " +
-            format_number(s.time_reached) + " of " + format_number(s.duration) + " s\n";
+            format_number(s.time_reached) +
+            (s.static_solve ? " s\n" : " of " + format_number(s.duration) + " s\n");
+    if (const auto& r = s.static_solve)
+        text += std::string("  static solve ") + (r->converged ? "converged" : "did not converge") +
+                " in " + std::to_string(r->iterations) + " iterations (" +
+                std::to_string(r->resets) + " resets), residual " +
+                format_number(r->residual, "%.3g") + " (tolerance " +
+                format_number(r->tolerance, "%.3g") + ")\n";
     text += "  wall " + format_number(s.wall_s, "%.3g") + " s, " +
             format_number(s.master_steps_per_s, "%.3g") + " master-steps/s on " +
             std::to_string(s.threads) + " thread(s)\n";
@@ -70,7 +95,14 @@ std::string summary_text(const RunSummary& s) {
             " of the initial " + format_number(s.energy_initial) + " J\n";
     for (const ProbeSummary& p : s.probes) {
         text += "  probe " + p.name + " (master " + std::to_string(p.master) + " at " +
-                format_number(p.reference[0]) + ", " + format_number(p.reference[1]) + " m): ";
+                format_number(p.reference[0]) + ", " + format_number(p.reference[1]) + ", " +
+                format_number(p.reference[2]) + " m): ";
+        if (s.static_solve) {
+            text += "displacement " + format_number(p.displacement[0], "%.6g") + ", " +
+                    format_number(p.displacement[1], "%.6g") + ", " +
+                    format_number(p.displacement[2], "%.6g") + " m\n";
+            continue;
+        }
         text += p.first_peak ? "first peak " + format_number(p.first_peak->value, "%.4g") +
                                    " m at " + format_number(p.first_peak->time, "%.4g") + " s"
                              : std::string("no peak");

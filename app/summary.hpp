@@ -22,6 +22,12 @@ struct ProbeSummary {
     int zero_crossings = 0;
 };
 
+struct StaticSummary {
+    bool converged = false;
+    long long iterations = 0, resets = 0;
+    double residual = 0.0, tolerance = 0.0;
+};
+
 struct RunSummary {
     std::string scene;
     bool ok = true;
@@ -29,17 +35,21 @@ struct RunSummary {
     int masters = 0, slaves = 0;
     double spacing = 0.0;           // actual: the smaller lattice step (m)
     double spacing_requested = 0.0; // m
-    int cells[2] = {0, 0};          // lattice cells along x and y
+    std::string geometry;           // shell.geometry
+    int cells[2] = {0, 0};          // rectangles: lattice cells along x and y; else 0
     long long steps = 0;
     double dt = 0.0, dt_stable = 0.0, safety = 0.0;
     std::string rotations;
     bool rotary_inertia_scaling = false;
+    std::string rotary_inertia_reason; // "auto: h < spacing", "set in the scene", ...
     int threads = 1;
     double duration = 0.0;     // requested end time (s)
     double time_reached = 0.0; // s
     double wall_s = 0.0;
     double master_steps_per_s = 0.0;
     double energy_rel_error_max = 0.0, energy_initial = 0.0;
+    double external_work = 0.0, dissipated = 0.0; // J, at the end
+    std::optional<StaticSummary> static_solve;    // a static solve instead of a run
     std::vector<ProbeSummary> probes;
 };
 
@@ -50,6 +60,8 @@ struct RunFacts {
     double wall_s = 0.0;    // s spent stepping
     int threads = 1;
     std::string failure; // empty when the run finished
+    std::optional<RelaxationResult> relaxation; // a static solve
+    double static_tolerance = 0.0;
 };
 
 RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& facts);

@@ -51,12 +51,16 @@ const char* const frame_timing =
 
 const char* const run_outputs =
     "  timeseries.csv   time, energies (kinetic_translational, kinetic_rotational,\n"
-    "                   membrane, shear, bending, total), energy_rel_error, linear and\n"
-    "                   angular momentum, max_rotation, and <probe>_ux/_uy/_uz per probe,\n"
-    "                   at t = 0 and every output.interval\n"
-    "  summary.json     status (\"ok\"/\"failed\") and message, sizes, dt, cost, energy\n"
-    "                   error, and per probe its master, final displacement, first\n"
-    "                   peak and half period\n";
+    "                   membrane, shear, bending, total), energy_rel_error (of the\n"
+    "                   balance total - external_work + dissipated), linear and angular\n"
+    "                   momentum, max_rotation, contact, external_work, dissipated, and\n"
+    "                   <probe>_ux/_uy/_uz per probe, at t = 0 and every output.interval\n"
+    "  summary.json     status (\"ok\"/\"failed\") and message, geometry, sizes, dt,\n"
+    "                   rotary inertia scaling and why, cost, energy error, a static\n"
+    "                   solve's convergence (\"static\"), and per probe its master, final\n"
+    "                   displacement, first peak and half period\n"
+    "A scene with scene.static = true is solved for static equilibrium by dynamic\n"
+    "relaxation (exit 3 when it does not converge within static.max_iterations).\n";
 
 const char* const exit_codes =
     "Exit codes: 0 ok, 2 bad input, 3 numerical failure (outputs up to it still\n"

@@ -111,7 +111,8 @@ TEST_CASE("samples are taken at t = 0 and at the first step of each output inter
     Run run = make_run(scene, 0.1);
     run.advance_to(1.0);
     const Timeseries& series = run.timeseries();
-    REQUIRE(series.columns.size() == 15 + 3);
+    REQUIRE(series.columns.size() == 18 + 3);
+    CHECK(series.columns[17] == "dissipated");
     CHECK(series.columns.back() == "tip_uz");
     REQUIRE(series.rows() == 11);
     const double dt = run.settings().dt;
@@ -154,7 +155,7 @@ TEST_CASE("energy drift beyond the limit is a numerical failure naming time.safe
     settings.safety = scene.safety;
     Run run(std::move(setup.model), std::move(setup.state), std::move(setup.probes), settings);
     CHECK_THROWS_WITH(run.advance_to(1.0),
-                      Contains("total energy drifted") && Contains("time.safety (now 0.9)"));
+                      Contains("energy balance drifted") && Contains("time.safety (now 0.9)"));
     CHECK(run.state().step == settings.check_interval); // found at the first check
 }
 
