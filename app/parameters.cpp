@@ -218,9 +218,9 @@ const KeySpec scene_keys[] = {
      .presence = Presence::defaulted,
      .default_value = "0.9",
      .min = above(0),
-     .max = at_most(1),
+     .max = at_most(2),
      .description = "Time step as a fraction of the stable step estimate; above 1 the "
-                    "scheme is unstable."},
+                    "scheme is unstable (allowed up to 2 to see the health checks catch it)."},
     {.path = "checks.energy_growth",
      .unit = "-",
      .presence = Presence::defaulted,

@@ -6,6 +6,7 @@
 #include "engine/diagnostics.hpp"
 
 #include <algorithm>
+#include <limits>
 
 namespace hmps {
 
@@ -43,6 +44,8 @@ RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& fac
     summary.energy_initial = run.initial_energy();
     summary.external_work = run.state().external_work;
     summary.dissipated = run.state().dissipated;
+    // Relaxation removes kinetic energy on purpose: no balance to report.
+    if (facts.relaxation) summary.energy_rel_error_max = std::numeric_limits<double>::quiet_NaN();
     if (facts.relaxation)
         summary.static_solve = StaticSummary{facts.relaxation->converged, facts.relaxation->steps,
                                              facts.relaxation->resets,
@@ -91,8 +94,9 @@ std::string summary_text(const RunSummary& s) {
     text += "  wall " + format_number(s.wall_s, "%.3g") + " s, " +
             format_number(s.master_steps_per_s, "%.3g") + " master-steps/s on " +
             std::to_string(s.threads) + " thread(s)\n";
-    text += "  energy error max " + format_number(s.energy_rel_error_max, "%.3g") +
-            " of the initial " + format_number(s.energy_initial) + " J\n";
+    if (!s.static_solve)
+        text += "  energy error max " + format_number(s.energy_rel_error_max, "%.3g") +
+                " of the initial " + format_number(s.energy_initial) + " J\n";
     for (const ProbeSummary& p : s.probes) {
         text += "  probe " + p.name + " (master " + std::to_string(p.master) + " at " +
                 format_number(p.reference[0]) + ", " + format_number(p.reference[1]) + ", " +

@@ -7,10 +7,13 @@
 #include "app/scene.hpp"
 #include "app/scene_setup.hpp"
 
+#include "engine/diagnostics.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 using namespace hmps;
 using namespace hmps::test;
@@ -170,4 +173,256 @@ TEST_CASE("a non-finite state is a numerical failure before the first step", "[r
                                                Contains("master " + std::to_string(tip)) &&
                                                Contains("lower time.safety"));
     CHECK(run.state().step == 0);
+}
+
+namespace {
+
+const std::string material_and_model = R"(
+[material]
+young = 1.0e7
+poisson = 0.3
+density = 1000.0
+)";
+
+// The scene written to a scratch directory (with any extra files), loaded and set up.
+struct SceneFiles {
+    ScratchDirectory directory;
+    std::string path;
+    SceneFiles(const std::string& text, const std::vector<std::pair<std::string, std::string>>&
+                                            extra_files = {}) {
+        path = directory.file("scene.toml");
+        write_text(path, text);
+        for (const auto& [name, content] : extra_files)
+            write_text(directory.file(name), content);
+    }
+};
+
+double largest_displacement(const Run& run) {
+    double largest = 0.0;
+    for (int i = 0; i < run.model().masters; ++i) {
+        double u[3];
+        displacement(run.model(), run.state(), i, u);
+        largest = std::max(largest, std::hypot(u[0], u[1], u[2]));
+    }
+    return largest;
+}
+
+// A shell at rest in its reference configuration feels no force: 50 steps leave it there.
+void check_stays_at_rest(const Scene& scene) {
+    Setup setup = build_setup(scene);
+    REQUIRE(setup.model.masters > 10);
+    Run run(std::move(setup.model), std::move(setup.state), std::move(setup.probes),
+            settings_for(setup, 1.0));
+    run.advance_steps(50);
+    CHECK(largest_displacement(run) < 1e-12);
+    CHECK(std::isfinite(run.energy_error(energies(run.model(), run.state()))));
+}
+
+// A plate in the x-y plane as a 3 x 2 grid of unit quads, written with every OBJ corner form.
+const std::string plate_obj = R"(# a 3 x 2 plate
+o plate
+v 0 0 0
+v 1 0 0
+v 2 0 0
+v 3 0 0
+v 0 1 0
+v 1 1 0
+v 2 1 0
+v 3 1 0
+v 0 2 0
+v 1 2 0
+v 2 2 0
+v 3 2 0
+vt 0 0
+vn 0 0 1
+f 1 2 6 5
+f 2/1 3/1 7/1 6/1
+f 3//1 4//1 8//1 7//1
+f 5/1/1 6/1/1 10/1/1 9/1/1
+f -7 -6 -2 -3
+f 7 8 12 11
+)";
+
+} // namespace
+
+TEST_CASE("curved and mesh shells at rest stay at rest", "[run][geometry]") {
+    SECTION("a closed cylinder") {
+        const SceneFiles files("[shell]\ngeometry = \"cylinder\"\nradius = 1.0\nlength = 2.0\n"
+                               "spacing = 0.4\nthickness = 0.02\n" +
+                               material_and_model);
+        const Scene scene = load_scene(files.path);
+        CHECK(scene.shell.angle == Approx(2 * std::numbers::pi));
+        check_stays_at_rest(scene);
+    }
+    SECTION("a hemisphere, rotated and moved") {
+        const SceneFiles files("[shell]\ngeometry = \"hemisphere\"\nradius = 1.0\nspacing = 0.3\n"
+                               "thickness = 0.02\ntranslate = [0, 0, 5]\nrotate_axis = [1, 0, 0]\n"
+                               "rotate_angle = 180\n" +
+                               material_and_model);
+        const Scene scene = load_scene(files.path);
+        const Setup setup = build_setup(scene);
+        // Turned upside down about x and lifted: the pole is at z = 5 - 1, the rim at z = 5.
+        double lowest = 1e9, highest = -1e9;
+        for (int i = 0; i < setup.model.masters; ++i) {
+            lowest = std::min(lowest, setup.model.reference_position[3 * i + 2]);
+            highest = std::max(highest, setup.model.reference_position[3 * i + 2]);
+        }
+        CHECK(lowest == Approx(4.0));
+        CHECK(highest == Approx(5.0));
+        CHECK(setup.model.rotary_inertia_scaled); // auto: h < spacing
+        check_stays_at_rest(scene);
+    }
+    SECTION("a quarter sphere cap with a hole") {
+        const SceneFiles files("[shell]\ngeometry = \"sphere_cap\"\nradius = 1.0\nextent = 60\n"
+                               "hole = 20\nazimuth = 90\nspacing = 0.15\nthickness = 0.02\n" +
+                               material_and_model);
+        check_stays_at_rest(load_scene(files.path));
+    }
+    SECTION("an OBJ mesh relative to the scene file, scaled, with a probe at a 3-D point") {
+        const SceneFiles files("[shell]\ngeometry = \"mesh\"\nfile = \"plate.obj\"\nscale = 0.5\n"
+                               "thickness = 0.01\n" +
+                                   material_and_model +
+                                   "[[probe]]\nname = \"corner\"\nat = [1.5, 1.0, 0.0]\n",
+                               {{"plate.obj", plate_obj}});
+        const Scene scene = load_scene(files.path);
+        const Setup setup = build_setup(scene);
+        CHECK(setup.model.masters == 12);
+        CHECK(setup.model.surface_triangles.size() == 3 * 12); // 6 quads, 2 triangles each
+        CHECK(setup.model.spacing == Approx(0.5));
+        CHECK(setup.model.total_area() == Approx(1.5 * 1.0));
+        CHECK(setup.probes[0].reference[0] == Approx(1.5));
+        CHECK(setup.probes[0].reference[1] == Approx(1.0));
+        check_stays_at_rest(scene);
+    }
+}
+
+TEST_CASE("loads, partial supports and prescribed motion reach the model settings", "[run]") {
+    const SceneFiles files(R"(
+[shell]
+size = [2.0, 1.0]
+spacing = 0.25
+thickness = 0.05
+[material]
+young = 1.0e7
+poisson = 0.3
+density = 1000.0
+[[constraint]]
+type = "symmetry"
+plane = { point = [0, 0, 0], normal = [0, 1, 0] }
+[[constraint]]
+type = "pin"
+at = [2.0, 1.0]
+[[load]]
+type = "gravity"
+acceleration = [0, 0, -9.81]
+ramp = { start = 0.1, duration = 0.2 }
+[[load]]
+type = "line"
+edge = "x+"
+force = [0, 0, 2.0]
+[[load]]
+type = "point"
+box = { min = [0.9, 0.4, -1], max = [1.1, 0.6, 1] }
+force = [1, 0, 0]
+)");
+    const Scene scene = load_scene(files.path);
+    REQUIRE(scene.loads.size() == 3);
+    CHECK(scene.loads[0].ramp.start == 0.1);
+    CHECK(scene.constraints[0].normal[1] == 1.0); // from plane.normal
+    const Setup setup = build_setup(scene);
+    REQUIRE(setup.model.loads.size() == 3);
+    CHECK(setup.model.loads[1].masters.size() == 5); // the x+ edge
+    double line_length = 0.0;
+    for (double w : setup.model.loads[1].weights)
+        line_length += w;
+    CHECK(line_length == Approx(1.0)); // N/m over the 1 m edge
+    CHECK(setup.model.loads[2].masters.size() == 1);
+    CHECK(setup.model.projections.size() == 9); // the y = 0 row
+    int pinned = 0;
+    for (int i = 0; i < setup.model.masters; ++i)
+        pinned += setup.model.support[i] == Support::pin;
+    CHECK(pinned == 1);
+    CHECK(setup.model.support[setup.model.masters - 1] == Support::pin); // corner (2, 1)
+}
+
+TEST_CASE("a sudden load on a plate at rest is no energy alarm; an unstable step is",
+          "[run][energy]") {
+    const SceneFiles files(R"(
+[scene]
+duration = 0.05
+[shell]
+size = [2.0, 1.0]
+spacing = 0.2
+thickness = 0.1
+[material]
+young = 1.0e9
+poisson = 0.3
+density = 1000.0
+[[constraint]]
+type = "clamp"
+edge = "x-"
+[[load]]
+type = "gravity"
+acceleration = [0.0, 0.0, -9.81]
+)");
+    {
+        Run run = make_run(load_scene(files.path), 0.01);
+        CHECK(run.initial_energy() == 0.0);
+        run.advance_to(0.05);
+        CHECK(run.state().external_work > 0.0);
+        CHECK(run.max_energy_error() < 0.01);
+        CHECK(run.energy_scale() == Approx(run.state().external_work).epsilon(0.5));
+    }
+    Scene unstable = load_scene(files.path, {"time.safety=1.5"});
+    Setup setup = build_setup(unstable);
+    RunSettings settings = settings_for(setup, 0.01);
+    settings.safety = unstable.safety;
+    Run run(std::move(setup.model), std::move(setup.state), std::move(setup.probes), settings);
+    CHECK_THROWS_WITH(run.advance_to(0.05), Contains("time.safety (now 1.5)"));
+}
+
+TEST_CASE("a static solve of a thick cantilever matches Timoshenko beam theory", "[run][static]") {
+    // Clamped at x = 0, a line load q along the free edge: P = q W at the tip of a beam of
+    // length L, depth h, width W, nu = 0 (no plate effect): w = P L^3/(3EI) + P L/(k G A).
+    const double length = 2.0, width = 0.4, h = 0.4, young = 1e7, q = 25.0;
+    const SceneFiles files(R"(
+[scene]
+static = true
+[shell]
+size = [2.0, 0.4]
+spacing = 0.2
+thickness = 0.4
+[material]
+young = 1.0e7
+poisson = 0.0
+density = 1000.0
+[[constraint]]
+type = "clamp"
+edge = "x-"
+[[load]]
+type = "line"
+edge = "x+"
+force = [0.0, 0.0, -25.0]
+ramp = { duration = 0.1 }
+[[probe]]
+name = "tip"
+at = [2.0, 0.2]
+)");
+    const Scene scene = load_scene(files.path);
+    Setup setup = build_setup(scene);
+    const double dt = setup.dt;
+    Run run(std::move(setup.model), std::move(setup.state), std::move(setup.probes),
+            settings_for(setup, 1.0));
+    const RelaxationResult result =
+        run.relax({.dt = dt, .tolerance = scene.static_tolerance,
+                   .max_steps = scene.static_max_iterations});
+    REQUIRE(result.converged);
+    CHECK(run.state().time >= 0.1); // the ramp finished
+    const double load = q * width, inertia = width * h * h * h / 12.0;
+    const double shear = 5.0 / 6.0 * young / 2.0 * width * h;
+    const double expected =
+        load * length * length * length / (3.0 * young * inertia) + load * length / shear;
+    double u[3];
+    displacement(run.model(), run.state(), run.probes()[0].master, u);
+    CHECK(-u[2] == Approx(expected).epsilon(0.03));
 }
