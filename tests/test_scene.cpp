@@ -9,6 +9,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <numbers>
+
 using namespace hmps;
 using namespace hmps::test;
 using Catch::Matchers::Contains;
@@ -217,7 +219,7 @@ TEST_CASE("a value out of range is rejected with the allowed range", "[scene][er
     const Case cases[] = {
         {"poisson = 0.4", "poisson = 0.5", "0.5", "material.poisson", "-1 < x < 0.5"},
         {"thickness = 2.0", "thickness = -2.0", "-2.0", "shell.thickness", "> 0"},
-        {"safety = 0.9", "safety = 1.5", "1.5", "time.safety", "0 < x <= 1"},
+        {"safety = 0.9", "safety = 2.5", "2.5", "time.safety", "0 < x <= 2"},
         {"duration = 20.0", "duration = 0", "0", "scene.duration", "> 0"},
         {"size = [10.0, 10.0]", "size = [10.0, -1.0]", "-1.0", "shell.size", "each > 0"},
     };
@@ -549,4 +551,292 @@ TEST_CASE("bad [render] and [camera] values are located and say what is allowed"
         CHECK_THAT(input_error(cantilever, {"camera.projection=fisheye"}).message,
                    Contains("\"perspective\", \"orthographic\""));
     }
+}
+
+namespace {
+
+const std::string material = "[material]\nyoung = 1e6\npoisson = 0.3\ndensity = 1000.0\n";
+const std::string cylinder = "[shell]\ngeometry = \"cylinder\"\nradius = 1.0\nlength = 2.0\n"
+                             "spacing = 0.5\nthickness = 0.05\n" +
+                             material;
+
+} // namespace
+
+TEST_CASE("new scene keys read into the scene", "[scene]") {
+    SECTION("geometry, placement and rotary inertia") {
+        const Scene scene = loaded(cylinder + "[model]\nrotary_inertia_scaling = true\n",
+                                   {"shell.angle=90", "shell.rotate_axis=[0, 0, 2]",
+                                    "shell.rotate_angle=90", "shell.translate=[1, 2, 3]"});
+        CHECK(scene.shell.kind == GeometryKind::cylinder);
+        CHECK(scene.shell.angle == Approx(std::numbers::pi / 2));
+        CHECK(scene.shell.rotation[1] == Approx(-1.0)); // x -> y: row 0 is (0, -1, 0)
+        CHECK(scene.shell.rotation[3] == Approx(1.0));
+        CHECK(scene.shell.translate[2] == 3.0);
+        CHECK(scene.rotary_inertia_scaling == true);
+    }
+    SECTION("damping, obstacles, contact and self-contact") {
+        const Scene scene = loaded(cylinder + R"(
+[damping]
+mass = 0.5
+strain_rate = 0.001
+[[obstacle]]
+type = "plane"
+point = [0, 0, -2]
+normal = [0, 0, 3]
+[[obstacle]]
+type = "box"
+min = [0, 0, 0]
+max = [1, 2, 4]
+[[obstacle]]
+type = "cylinder"
+center = [0, 0, 0]
+axis = [0, 1, 0]
+radius = 0.5
+length = 3
+[contact]
+friction = 0.3
+[self_contact]
+enabled = true
+distance = 0.01
+)");
+        CHECK(scene.damping.mass == 0.5);
+        CHECK(scene.damping.strain_rate == 0.001);
+        REQUIRE(scene.obstacles.size() == 3);
+        CHECK(scene.obstacles[0].axis[2] == 1.0); // normalised
+        CHECK(scene.obstacles[1].center[2] == 2.0);
+        CHECK(scene.obstacles[1].half_extent[1] == 1.0);
+        CHECK(scene.obstacles[2].half_extent[0] == 1.5);
+        CHECK(scene.contact.friction == 0.3);
+        CHECK(scene.contact.stiffness == 0.0); // automatic
+        CHECK(scene.self_contact.enabled);
+        CHECK(scene.self_contact.distance == 0.01);
+    }
+    SECTION("prescribed motion and a diaphragm") {
+        const Scene scene = loaded(cylinder + R"(
+[[constraint]]
+type = "prescribed"
+plane = { point = [2, 0, 0], normal = [1, 0, 0] }
+velocity = [0.1, 0, 0]
+ramp = { duration = 0.5 }
+stop = 2.0
+hold = "clamp"
+[[constraint]]
+type = "diaphragm"
+plane = { point = [0, 0, 0], normal = [-1, 0, 0] }
+)");
+        REQUIRE(scene.constraints.size() == 2);
+        CHECK(scene.constraints[0].kind == ConstraintKind::prescribed);
+        CHECK(scene.constraints[0].ramp.duration == 0.5);
+        CHECK(scene.constraints[0].stop == 2.0);
+        CHECK(scene.constraints[0].hold_director);
+        CHECK(scene.constraints[1].normal[0] == -1.0);
+    }
+    SECTION("a static scene") {
+        const Scene scene = loaded(replaced(cantilever, "duration = 20.0", "static = true"),
+                                   {"static.tolerance=1e-4"});
+        CHECK(scene.static_solve);
+        CHECK(scene.static_tolerance == 1e-4);
+        CHECK(scene.static_max_iterations == 1000000);
+    }
+}
+
+TEST_CASE("keys the chosen geometry or type does not use are errors", "[scene][errors]") {
+    SECTION("radius with a rectangle") {
+        const std::string text = replaced(cantilever, "thickness = 2.0", "thickness = 2.0\nradius = 1");
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "radius", "shell.radius");
+        CHECK_THAT(attempt.message, Contains("not used by geometry \"rectangle\"") &&
+                                        Contains("size, spacing, thickness"));
+    }
+    SECTION("size with a cylinder") {
+        const Attempt attempt = input_error(cylinder, {"shell.size=[1, 1]"});
+        CHECK_THAT(attempt.message, Contains("--set shell.size") &&
+                                        Contains("not used by geometry \"cylinder\""));
+    }
+    SECTION("spacing with a mesh") {
+        const std::string text =
+            "[shell]\ngeometry = \"mesh\"\nfile = \"m.obj\"\nspacing = 0.1\nthickness = 0.1\n" +
+            material;
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "spacing", "shell.spacing");
+    }
+    SECTION("a normal on a clamp") {
+        const std::string text = replaced(cantilever, "edge = \"x-\"", "edge = \"x-\"\nnormal = [1, 0, 0]");
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "normal", "constraint[0].normal");
+        CHECK_THAT(attempt.message, Contains("not used by constraint type \"clamp\""));
+    }
+    SECTION("a selection on a gravity load") {
+        const std::string text =
+            cantilever + "\n[[load]]\ntype = \"gravity\"\nacceleration = [0, 0, -1]\nedge = \"x+\"\n";
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "edge = \"x+\"", "load[0].edge");
+        CHECK_THAT(attempt.message, Contains("not used by load type \"gravity\"") &&
+                                        Contains("acceleration, ramp"));
+    }
+    SECTION("an obstacle key of another type") {
+        const std::string text = cylinder + "[[obstacle]]\ntype = \"sphere\"\ncenter = [0, 0, 0]\n"
+                                            "radius = 1\nnormal = [0, 0, 1]\n";
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "normal", "obstacle[0].normal");
+    }
+    SECTION("contact settings without obstacles") {
+        const Attempt attempt = input_error(cylinder, {"contact.friction=0.2"});
+        CHECK_THAT(attempt.message, Contains("--set contact.friction") && Contains("no [[obstacle]]"));
+    }
+    SECTION("an edge on a curved shell") {
+        const std::string text = cylinder + "[[constraint]]\ntype = \"clamp\"\nedge = \"x-\"\n";
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "\"x-\"", "constraint[0].edge");
+    }
+    SECTION("a 2-D probe on a curved shell") {
+        const Attempt attempt = input_error(cylinder + "[[probe]]\nname = \"p\"\nat = [1, 0]\n");
+        CHECK_THAT(attempt.message, Contains("probe[0].at") && Contains("[x, y, z]"));
+    }
+    SECTION("a missing key of the geometry") {
+        const std::string text = replaced(cylinder, "length = 2.0\n", "");
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "[shell]", "shell.length");
+        CHECK_THAT(attempt.message, Contains("missing") && Contains("geometry \"cylinder\""));
+    }
+}
+
+TEST_CASE("new keys out of range or inconsistent are rejected", "[scene][errors]") {
+    SECTION("a cylinder angle above 360") {
+        const Attempt attempt = input_error(cylinder, {"shell.angle=400"});
+        CHECK_THAT(attempt.message, Contains("shell.angle") && Contains("0 < x <= 360"));
+    }
+    SECTION("a hole wider than the cap") {
+        const std::string text = "[shell]\ngeometry = \"sphere_cap\"\nradius = 1\nextent = 30\n"
+                                 "hole = 40\nspacing = 0.2\nthickness = 0.01\n" +
+                                 material;
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "40", "shell.hole");
+    }
+    SECTION("a partial azimuth without a hole") {
+        const std::string text = "[shell]\ngeometry = \"hemisphere\"\nradius = 1\nazimuth = 90\n"
+                                 "spacing = 0.2\nthickness = 0.01\n" +
+                                 material;
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "90", "shell.azimuth");
+    }
+    SECTION("a zero rotation axis") {
+        const Attempt attempt = input_error(cylinder, {"shell.rotate_axis=[0, 0, 0]"});
+        CHECK_THAT(attempt.message, Contains("shell.rotate_axis") && Contains("zero"));
+    }
+    SECTION("a negative ramp duration") {
+        const Attempt attempt = input_error(
+            cantilever + "[[load]]\ntype = \"gravity\"\nacceleration = [0, 0, -1]\n",
+            {"load[0].ramp.duration=-1"});
+        CHECK_THAT(attempt.message, Contains("--set load[0].ramp.duration") && Contains(">= 0"));
+    }
+    SECTION("negative damping") {
+        const Attempt attempt = input_error(cantilever, {"damping.mass=-1"});
+        CHECK_THAT(attempt.message, Contains("damping.mass") && Contains(">= 0"));
+    }
+    SECTION("rotary_inertia_scaling neither auto nor a bool") {
+        const Attempt attempt = input_error(cantilever, {"model.rotary_inertia_scaling=sometimes"});
+        CHECK_THAT(attempt.message, Contains("\"sometimes\"") && Contains("\"auto\", true or false"));
+    }
+    SECTION("a symmetry without a normal or a plane") {
+        const std::string text = cantilever + "\n[[constraint]]\ntype = \"symmetry\"\nedge = \"y-\"\n";
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "[[constraint]]\ntype = \"symmetry\"", "constraint[1]");
+        CHECK_THAT(attempt.message, Contains("normal"));
+    }
+    SECTION("two selections") {
+        const std::string text =
+            cantilever + "\n[[load]]\ntype = \"point\"\nforce = [0, 0, 1]\nat = [1, 1]\nedge = \"x+\"\n";
+        const Attempt attempt = input_error(text);
+        CHECK_THAT(attempt.message, Contains("load[0]") && Contains("both edge and at"));
+    }
+    SECTION("box corners of different dimension") {
+        const Attempt attempt = input_error(
+            cantilever + "\n[[constraint]]\ntype = \"free\"\nbox = { min = [0, 0], max = [1, 1, 1] }\n");
+        CHECK_THAT(attempt.message, Contains("constraint[1].box.max") && Contains("both [x, y]"));
+    }
+}
+
+TEST_CASE("a static scene rejects a duration and static keys need a static scene",
+          "[scene][errors]") {
+    SECTION("static with a duration") {
+        const std::string text = replaced(cantilever, "duration = 20.0", "duration = 20.0\nstatic = true");
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "20.0", "scene.duration");
+        CHECK_THAT(attempt.message, Contains("static"));
+    }
+    SECTION("static keys without a static solve") {
+        const Attempt attempt = input_error(cantilever, {"static.tolerance=1e-3"});
+        CHECK_THAT(attempt.message, Contains("--set static.tolerance") &&
+                                        Contains("with scene.static = true"));
+    }
+}
+
+TEST_CASE("errors only the built geometry reveals name the entry or the file",
+          "[scene][errors]") {
+    SECTION("a load that selects no master") {
+        const std::string text = cantilever + "\n[[load]]\ntype = \"point\"\nforce = [0, 0, 1]\n"
+                                              "box = { min = [0.1, 0.1], max = [0.2, 0.2] }\n";
+        const Attempt attempt = input_error(text, {}, true);
+        CHECK_THAT(attempt.message,
+                   Contains(attempt.path + ":" + position_at(text, text.rfind("[[load]]")) + ": "));
+        CHECK_THAT(attempt.message, Contains("load[0]") && Contains("selects no master") &&
+                                        Contains("allowed"));
+    }
+    SECTION("a plane that misses the shell") {
+        const Attempt attempt =
+            input_error(cylinder + "[[constraint]]\ntype = \"symmetry\"\n"
+                                   "plane = { point = [0, 0, 5], normal = [0, 0, 1] }\n",
+                        {}, true);
+        CHECK_THAT(attempt.message, Contains("constraint[0]") && Contains("selects no master"));
+    }
+    SECTION("a line load on one master") {
+        const Attempt attempt = input_error(
+            cantilever + "\n[[load]]\ntype = \"line\"\nforce = [0, 0, 1]\nat = [1, 1]\n", {}, true);
+        CHECK_THAT(attempt.message, Contains("load[0]") && Contains("at least 2 masters"));
+    }
+    SECTION("a moment load, not available yet") {
+        const Attempt attempt = input_error(
+            cantilever + "\n[[load]]\ntype = \"moment\"\nmoment = [0, 1, 0]\nedge = \"x+\"\n", {},
+            true);
+        CHECK_THAT(attempt.message, Contains("load[0]") && Contains("not available yet"));
+    }
+    SECTION("a missing mesh file names the key and the path") {
+        ScratchDirectory directory;
+        const std::string path = directory.file("scene.toml");
+        const std::string text =
+            "[shell]\ngeometry = \"mesh\"\nfile = \"absent.obj\"\nthickness = 0.1\n" + material;
+        write_text(path, text);
+        const Scene scene = load_scene(path);
+        CHECK_THROWS_WITH(build_setup(scene),
+                          Contains(path + ":" + position_of(text, "\"absent.obj\"") +
+                                   ": shell.file") &&
+                              Contains(directory.file("absent.obj")) && Contains("no such file"));
+    }
+    SECTION("a bad OBJ line names the OBJ file and line") {
+        ScratchDirectory directory;
+        const std::string path = directory.file("scene.toml");
+        write_text(path, "[shell]\ngeometry = \"mesh\"\nfile = \"bad.obj\"\nthickness = 0.1\n" +
+                             material);
+        write_text(directory.file("bad.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n");
+        const Scene scene = load_scene(path);
+        CHECK_THROWS_WITH(build_setup(scene), Contains(directory.file("bad.obj") + ":4: ") &&
+                                                  Contains("\"4\"") && Contains("allowed"));
+    }
+}
+
+TEST_CASE("--set reaches the new keys, array entries included", "[scene][overrides]") {
+    const std::string text =
+        cantilever + "\n[[load]]\ntype = \"line\"\nedge = \"x+\"\nforce = [0, 0, -1]\n";
+    const Scene scene = loaded(text, {"load[0].ramp.duration=1", "load[0].force=[0, 0, -2]",
+                                      "load[1].type=gravity", "load[1].acceleration=[0, 0, -9.81]",
+                                      "damping.mass=0.1", "shell.translate=[0, 0, 1]"});
+    REQUIRE(scene.loads.size() == 2);
+    CHECK(scene.loads[0].ramp.duration == 1.0);
+    CHECK(scene.loads[0].vector[2] == -2.0);
+    CHECK(scene.loads[1].type == LoadType::gravity);
+    CHECK(scene.damping.mass == 0.1);
+    CHECK(scene.shell.translate[2] == 1.0);
+    CHECK_THAT(input_error(text, {"load[0].forse=[0, 0, 1]"}).message,
+               Contains("did you mean load[0].force"));
 }
