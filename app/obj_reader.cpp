@@ -77,16 +77,16 @@ ObjMesh parse_obj(const std::string& text, const std::string& path) {
                     fail(path, number,
                          "f: \"" + field + "\" is not the index of a vertex defined above (" +
                              std::to_string(vertices) + " so far)",
-                         "1.." + std::to_string(vertices) + " or -1..-" +
-                             std::to_string(vertices) + ", as i, i/t, i//n or i/t/n");
+                         "1.." + std::to_string(vertices) + " or -1..-" + std::to_string(vertices) +
+                             ", as i, i/t, i//n or i/t/n");
                 corners.push_back(static_cast<int>(vertex));
             }
             for (std::size_t k = 1; k + 1 < corners.size(); ++k)
                 mesh.triangles.insert(mesh.triangles.end(),
                                       {corners[0], corners[k], corners[k + 1]});
         } else if (keyword != "vt" && keyword != "vn" && keyword != "vp" && keyword != "o" &&
-                   keyword != "g" && keyword != "s" && keyword != "usemtl" &&
-                   keyword != "mtllib" && keyword != "l") {
+                   keyword != "g" && keyword != "s" && keyword != "usemtl" && keyword != "mtllib" &&
+                   keyword != "l") {
             fail(path, number, "unknown statement \"" + keyword + "\"",
                  "v, f (used); vt, vn, vp, o, g, s, usemtl, mtllib, l (skipped)");
         }

@@ -27,7 +27,7 @@ constexpr std::string_view geometry_choices[] = {"rectangle", "cylinder", "spher
 constexpr std::string_view rotation_choices[] = {"small", "finite"};
 constexpr std::string_view initial_choices[] = {"rest", "cantilever_mode", "uniform", "spin",
                                                 "random"};
-constexpr std::string_view support_choices[] = {"clamp",     "pin",      "free",
+constexpr std::string_view support_choices[] = {"clamp",    "pin",       "free",
                                                 "symmetry", "diaphragm", "prescribed"};
 constexpr std::string_view hold_choices[] = {"pin", "clamp"};
 constexpr std::string_view load_choices[] = {"gravity", "surface", "pressure",
@@ -965,8 +965,7 @@ std::string_view variant_key(const KeySpec& spec) {
 
 const KeySpec* find_key(const KeyTable& table, std::string_view path, std::string_view only_for) {
     for (const KeySpec& spec : table.keys)
-        if (spec.path == path && (only_for.empty() || used_by(spec, only_for)))
-            return &spec;
+        if (spec.path == path && (only_for.empty() || used_by(spec, only_for))) return &spec;
     return nullptr;
 }
 

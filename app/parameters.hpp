@@ -47,7 +47,7 @@ struct KeySpec {
     std::string_view default_value = "";
     std::optional<Limit> min = {}, max = {}; // numbers, integers and each vector component
     std::span<const std::string_view> choices = {};
-    std::string_view rule = "";     // a further condition, part of "allowed"
+    std::string_view rule = ""; // a further condition, part of "allowed"
     // The variants that use the key, comma-separated ("cylinder,sphere_cap"): the value of the
     // table's variant key (`type`, or `geometry` for shell.*); empty: every variant.
     std::string_view only_for = "";

@@ -95,7 +95,8 @@ void Run::update_energy_scale(const Energies& e) {
 }
 
 double Run::energy_error(const Energies& e) const {
-    const double scale = std::max({energy_scale_, std::abs(e.external_work), std::abs(e.dissipated)});
+    const double scale =
+        std::max({energy_scale_, std::abs(e.external_work), std::abs(e.dissipated)});
     return scale == 0.0 ? 0.0 : std::abs(e.balance() - initial_balance_) / scale;
 }
 

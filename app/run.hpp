@@ -60,8 +60,8 @@ class Run {
     const Timeseries& timeseries() const { return timeseries_; }
     const std::vector<double>& step_times() const { return step_times_; } // index = step
     const ProbeHistory& probe_history(std::size_t probe) const { return histories_[probe]; }
-    double initial_energy() const { return initial_energy_; } // total at t = 0
-    double energy_scale() const { return energy_scale_; }     // J: energy_error's denominator
+    double initial_energy() const { return initial_energy_; }     // total at t = 0
+    double energy_scale() const { return energy_scale_; }         // J: energy_error's denominator
     double max_energy_error() const { return max_energy_error_; } // over checks and samples
 
   private:

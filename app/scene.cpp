@@ -223,8 +223,7 @@ class TableReader {
     std::array<double, 3> direction(std::string_view path, std::string_view only_for = {}) {
         std::array<double, 3> v = vector<3>(path, only_for);
         const double length = std::hypot(v[0], v[1], v[2]);
-        if (!(length > 0.0))
-            fail(path, "is zero", allowed_values(key_spec(keys_, path, only_for)));
+        if (!(length > 0.0)) fail(path, "is zero", allowed_values(key_spec(keys_, path, only_for)));
         for (double& component : v)
             component /= length;
         return v;
@@ -491,11 +490,10 @@ constexpr double degree = std::numbers::pi / 180.0;
 // Row-major rotation by angle (rad) about a unit axis (Rodrigues).
 void axis_angle_rotation(const std::array<double, 3>& n, double angle, double r[9]) {
     const double c = std::cos(angle), s = std::sin(angle), t = 1.0 - c;
-    const double rotation[9] = {c + t * n[0] * n[0],        t * n[0] * n[1] - s * n[2],
-                                t * n[0] * n[2] + s * n[1], t * n[0] * n[1] + s * n[2],
-                                c + t * n[1] * n[1],        t * n[1] * n[2] - s * n[0],
-                                t * n[0] * n[2] - s * n[1], t * n[1] * n[2] + s * n[0],
-                                c + t * n[2] * n[2]};
+    const double rotation[9] = {
+        c + t * n[0] * n[0],        t * n[0] * n[1] - s * n[2], t * n[0] * n[2] + s * n[1],
+        t * n[0] * n[1] + s * n[2], c + t * n[1] * n[1],        t * n[1] * n[2] - s * n[0],
+        t * n[0] * n[2] - s * n[1], t * n[1] * n[2] + s * n[0], c + t * n[2] * n[2]};
     std::copy(rotation, rotation + 9, r);
 }
 
@@ -549,8 +547,7 @@ class SceneReader {
         } else {
             for (const char* key : {"static.tolerance", "static.max_iterations"})
                 if (keys_.has(key))
-                    keys_.fail(key, "is used only by a static solve",
-                               "with scene.static = true");
+                    keys_.fail(key, "is used only by a static solve", "with scene.static = true");
             scene.duration = keys_.number("scene.duration");
         }
     }
@@ -589,8 +586,9 @@ class SceneReader {
         case GeometryKind::sphere_cap:
         case GeometryKind::hemisphere: {
             shell.radius = keys_.number("shell.radius", geometry);
-            const double extent =
-                shell.kind == GeometryKind::hemisphere ? 90.0 : keys_.number("shell.extent", geometry);
+            const double extent = shell.kind == GeometryKind::hemisphere
+                                      ? 90.0
+                                      : keys_.number("shell.extent", geometry);
             const double hole = keys_.number("shell.hole", geometry);
             if (hole >= extent)
                 keys_.fail("shell.hole",
@@ -614,10 +612,10 @@ class SceneReader {
                 keys_.fail("shell.file", "is empty",
                            allowed_values(key_spec(scene_key_table(), "shell.file", geometry)));
             const std::filesystem::path path(file);
-            shell.mesh_file = path.is_absolute()
-                                  ? file
-                                  : (std::filesystem::path(locator_.file()).parent_path() / path)
-                                        .string();
+            shell.mesh_file =
+                path.is_absolute()
+                    ? file
+                    : (std::filesystem::path(locator_.file()).parent_path() / path).string();
             shell.mesh_scale = keys_.number("shell.scale", geometry);
             const toml::node* node = root_.at_path("shell.file").node();
             shell.location = locator_.where("shell.file", node->source());
@@ -661,9 +659,11 @@ class SceneReader {
         for (auto&& [key, node] : *table) {
             if (key.str() == chooser) continue;
             const std::string path = join_path(prefix, key.str());
-            const bool used = std::any_of(keys.keys.begin(), keys.keys.end(), [&](const KeySpec& s) {
-                return (s.path == path || s.path.starts_with(path + ".")) && used_by(s, variant);
-            });
+            const bool used =
+                std::any_of(keys.keys.begin(), keys.keys.end(), [&](const KeySpec& s) {
+                    return (s.path == path || s.path.starts_with(path + ".")) &&
+                           used_by(s, variant);
+                });
             if (!used)
                 locator_.fail(join_path(shown_prefix, path), key.source(),
                               "not used by " + what + " \"" + std::string(variant) + "\"",
@@ -714,9 +714,9 @@ class SceneReader {
             const PointValue lo = entry.point("box.min", variant);
             const PointValue hi = entry.point("box.max", variant);
             if (lo.components != hi.components)
-                entry.fail("box.max", "has " + std::to_string(hi.components) +
-                                          " components, box.min " +
-                                          std::to_string(lo.components),
+                entry.fail("box.max",
+                           "has " + std::to_string(hi.components) + " components, box.min " +
+                               std::to_string(lo.components),
                            "both [x, y] or both [x, y, z]");
             for (std::size_t i = 0; i < lo.components; ++i)
                 if (lo.value[i] > hi.value[i])
@@ -759,37 +759,38 @@ class SceneReader {
     }
 
     void read_constraints(Scene& scene) {
-        for_each_entry("constraint", constraint_key_table(), [&](TableReader& entry,
-                                                                 const toml::table& table,
-                                                                 const std::string& label,
-                                                                 std::string_view type) {
-            constexpr ConstraintKind kinds[] = {ConstraintKind::clamp,     ConstraintKind::pin,
-                                                ConstraintKind::free,      ConstraintKind::symmetry,
-                                                ConstraintKind::diaphragm, ConstraintKind::prescribed};
-            ConstraintSpec constraint;
-            constraint.label = label;
-            constraint.location = locator_.where(label, table.source());
-            constraint.kind = kinds[entry.choice("type")];
-            constraint.selection = read_selection(scene, entry, table, label, type);
-            if (constraint.kind == ConstraintKind::symmetry ||
-                constraint.kind == ConstraintKind::diaphragm) {
-                if (entry.has("normal"))
-                    std::ranges::copy(entry.direction("normal", type), constraint.normal);
-                else if (constraint.selection.plane)
-                    std::copy_n(constraint.selection.plane->normal, 3, constraint.normal);
-                else
-                    locator_.fail(label, table.source(),
-                                  "normal: missing: a " + std::string(type) +
-                                      " needs a normal unless its selection is a plane",
-                                  "normal = [x, y, z], or plane = {point, normal}");
-            } else if (constraint.kind == ConstraintKind::prescribed) {
-                std::ranges::copy(entry.vector<3>("velocity", type), constraint.velocity);
-                constraint.ramp = read_ramp(entry, type);
-                if (entry.has("stop")) constraint.stop = entry.number("stop", type);
-                constraint.hold_director = entry.choice("hold", type) == 1;
-            }
-            scene.constraints.push_back(constraint);
-        });
+        for_each_entry(
+            "constraint", constraint_key_table(),
+            [&](TableReader& entry, const toml::table& table, const std::string& label,
+                std::string_view type) {
+                constexpr ConstraintKind kinds[] = {
+                    ConstraintKind::clamp,     ConstraintKind::pin,
+                    ConstraintKind::free,      ConstraintKind::symmetry,
+                    ConstraintKind::diaphragm, ConstraintKind::prescribed};
+                ConstraintSpec constraint;
+                constraint.label = label;
+                constraint.location = locator_.where(label, table.source());
+                constraint.kind = kinds[entry.choice("type")];
+                constraint.selection = read_selection(scene, entry, table, label, type);
+                if (constraint.kind == ConstraintKind::symmetry ||
+                    constraint.kind == ConstraintKind::diaphragm) {
+                    if (entry.has("normal"))
+                        std::ranges::copy(entry.direction("normal", type), constraint.normal);
+                    else if (constraint.selection.plane)
+                        std::copy_n(constraint.selection.plane->normal, 3, constraint.normal);
+                    else
+                        locator_.fail(label, table.source(),
+                                      "normal: missing: a " + std::string(type) +
+                                          " needs a normal unless its selection is a plane",
+                                      "normal = [x, y, z], or plane = {point, normal}");
+                } else if (constraint.kind == ConstraintKind::prescribed) {
+                    std::ranges::copy(entry.vector<3>("velocity", type), constraint.velocity);
+                    constraint.ramp = read_ramp(entry, type);
+                    if (entry.has("stop")) constraint.stop = entry.number("stop", type);
+                    constraint.hold_director = entry.choice("hold", type) == 1;
+                }
+                scene.constraints.push_back(constraint);
+            });
     }
 
     static Ramp read_ramp(TableReader& entry, std::string_view type) {
@@ -800,79 +801,80 @@ class SceneReader {
     }
 
     void read_loads(Scene& scene) {
-        for_each_entry("load", load_key_table(), [&](TableReader& entry, const toml::table& table,
-                                                     const std::string& label,
-                                                     std::string_view type) {
-            constexpr LoadType types[] = {LoadType::gravity, LoadType::surface, LoadType::pressure,
-                                          LoadType::point,   LoadType::line,    LoadType::moment};
-            LoadEntry load;
-            load.label = label;
-            load.location = locator_.where(label, table.source());
-            load.type = types[entry.choice("type")];
-            const char* vector_key = nullptr;
-            switch (load.type) {
-            case LoadType::gravity:
-                vector_key = "acceleration";
-                break;
-            case LoadType::surface:
-                vector_key = "traction";
-                break;
-            case LoadType::pressure:
-                load.pressure = entry.number("pressure", type);
-                break;
-            case LoadType::point:
-            case LoadType::line:
-                vector_key = "force";
-                break;
-            case LoadType::moment:
-                vector_key = "moment";
-                break;
-            }
-            if (vector_key) std::ranges::copy(entry.vector<3>(vector_key, type), load.vector);
-            if (load.type == LoadType::point || load.type == LoadType::line ||
-                load.type == LoadType::moment)
-                load.selection = read_selection(scene, entry, table, label, type);
-            load.ramp = read_ramp(entry, type);
-            scene.loads.push_back(load);
-        });
+        for_each_entry("load", load_key_table(),
+                       [&](TableReader& entry, const toml::table& table, const std::string& label,
+                           std::string_view type) {
+                           constexpr LoadType types[] = {LoadType::gravity,  LoadType::surface,
+                                                         LoadType::pressure, LoadType::point,
+                                                         LoadType::line,     LoadType::moment};
+                           LoadEntry load;
+                           load.label = label;
+                           load.location = locator_.where(label, table.source());
+                           load.type = types[entry.choice("type")];
+                           const char* vector_key = nullptr;
+                           switch (load.type) {
+                           case LoadType::gravity:
+                               vector_key = "acceleration";
+                               break;
+                           case LoadType::surface:
+                               vector_key = "traction";
+                               break;
+                           case LoadType::pressure:
+                               load.pressure = entry.number("pressure", type);
+                               break;
+                           case LoadType::point:
+                           case LoadType::line:
+                               vector_key = "force";
+                               break;
+                           case LoadType::moment:
+                               vector_key = "moment";
+                               break;
+                           }
+                           if (vector_key)
+                               std::ranges::copy(entry.vector<3>(vector_key, type), load.vector);
+                           if (load.type == LoadType::point || load.type == LoadType::line ||
+                               load.type == LoadType::moment)
+                               load.selection = read_selection(scene, entry, table, label, type);
+                           load.ramp = read_ramp(entry, type);
+                           scene.loads.push_back(load);
+                       });
     }
 
     void read_obstacles(Scene& scene) {
-        for_each_entry("obstacle", obstacle_key_table(), [&](TableReader& entry,
-                                                             const toml::table&,
-                                                             const std::string&,
-                                                             std::string_view type) {
-            Obstacle obstacle;
-            if (type == "plane") {
-                obstacle.kind = ObstacleKind::plane;
-                std::ranges::copy(entry.vector<3>("point", type), obstacle.center);
-                std::ranges::copy(entry.direction("normal", type), obstacle.axis);
-            } else if (type == "sphere") {
-                obstacle.kind = ObstacleKind::sphere;
-                std::ranges::copy(entry.vector<3>("center", type), obstacle.center);
-                obstacle.radius = entry.number("radius", type);
-            } else if (type == "box") {
-                obstacle.kind = ObstacleKind::box;
-                const auto lo = entry.vector<3>("min", type);
-                const auto hi = entry.vector<3>("max", type);
-                for (int i = 0; i < 3; ++i) {
-                    if (!(lo[i] < hi[i]))
-                        entry.fail("min",
-                                   "min " + vector_text(lo.data(), 3) + " is not below max " +
-                                       vector_text(hi.data(), 3),
-                                   "min < max componentwise");
-                    obstacle.center[i] = 0.5 * (lo[i] + hi[i]);
-                    obstacle.half_extent[i] = 0.5 * (hi[i] - lo[i]);
+        for_each_entry(
+            "obstacle", obstacle_key_table(),
+            [&](TableReader& entry, const toml::table&, const std::string&, std::string_view type) {
+                Obstacle obstacle;
+                if (type == "plane") {
+                    obstacle.kind = ObstacleKind::plane;
+                    std::ranges::copy(entry.vector<3>("point", type), obstacle.center);
+                    std::ranges::copy(entry.direction("normal", type), obstacle.axis);
+                } else if (type == "sphere") {
+                    obstacle.kind = ObstacleKind::sphere;
+                    std::ranges::copy(entry.vector<3>("center", type), obstacle.center);
+                    obstacle.radius = entry.number("radius", type);
+                } else if (type == "box") {
+                    obstacle.kind = ObstacleKind::box;
+                    const auto lo = entry.vector<3>("min", type);
+                    const auto hi = entry.vector<3>("max", type);
+                    for (int i = 0; i < 3; ++i) {
+                        if (!(lo[i] < hi[i]))
+                            entry.fail("min",
+                                       "min " + vector_text(lo.data(), 3) + " is not below max " +
+                                           vector_text(hi.data(), 3),
+                                       "min < max componentwise");
+                        obstacle.center[i] = 0.5 * (lo[i] + hi[i]);
+                        obstacle.half_extent[i] = 0.5 * (hi[i] - lo[i]);
+                    }
+                } else {
+                    obstacle.kind = ObstacleKind::cylinder;
+                    std::ranges::copy(entry.vector<3>("center", type), obstacle.center);
+                    std::ranges::copy(entry.direction("axis", type), obstacle.axis);
+                    obstacle.radius = entry.number("radius", type);
+                    obstacle.half_extent[0] = 0.5 * entry.number("length", type);
                 }
-            } else {
-                obstacle.kind = ObstacleKind::cylinder;
-                std::ranges::copy(entry.vector<3>("center", type), obstacle.center);
-                std::ranges::copy(entry.direction("axis", type), obstacle.axis);
-                obstacle.radius = entry.number("radius", type);
-                obstacle.half_extent[0] = 0.5 * entry.number("length", type);
-            }
-            scene.obstacles.push_back(obstacle);
-        });
+                scene.obstacles.push_back(obstacle);
+            });
     }
 
     void read_damping_and_contact(Scene& scene) {
@@ -912,9 +914,10 @@ class SceneReader {
             scene.initial = RestStart{};
         } else if (type == "cantilever_mode") {
             if (scene.shell.kind != GeometryKind::rectangle)
-                keys_.fail("initial.type",
-                           "\"cantilever_mode\" is the mode of a rectangular plate clamped at x = 0",
-                           "another initial type for this geometry");
+                keys_.fail(
+                    "initial.type",
+                    "\"cantilever_mode\" is the mode of a rectangular plate clamped at x = 0",
+                    "another initial type for this geometry");
             scene.initial = CantileverModeStart{keys_.number("initial.amplitude", type)};
         } else if (type == "uniform") {
             UniformStart start;

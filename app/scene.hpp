@@ -24,11 +24,11 @@ struct Plane {
     double normal[3] = {0, 0, 1}; // unit
 };
 struct Selection {
-    std::optional<Edge> edge;            // rectangles only
-    std::optional<Box> box;              // bounds inclusive; [x, y] corners span all z
-    std::optional<Plane> plane;          // masters near the plane
+    std::optional<Edge> edge;                // rectangles only
+    std::optional<Box> box;                  // bounds inclusive; [x, y] corners span all z
+    std::optional<Plane> plane;              // masters near the plane
     std::optional<std::array<double, 3>> at; // the nearest master
-    bool at_on_plate = false; // `at` was [x, y]: a rectangle's own plate coordinates
+    bool at_on_plate = false;                // `at` was [x, y]: a rectangle's own plate coordinates
 };
 
 enum class ConstraintKind { clamp, pin, free, symmetry, diaphragm, prescribed };
@@ -68,14 +68,14 @@ enum class GeometryKind { rectangle, cylinder, sphere_cap, hemisphere, mesh };
 struct ShellSpec {
     GeometryKind kind = GeometryKind::rectangle;
     double radius = 0.0, length = 0.0;
-    double angle = 0.0;                   // cylinder arc (rad)
-    double extent = 0.0, hole = 0.0;      // sphere: polar angles (rad)
-    double azimuth = 0.0;                 // sphere (rad)
-    std::string mesh_file;                // resolved against the scene file's directory
+    double angle = 0.0;              // cylinder arc (rad)
+    double extent = 0.0, hole = 0.0; // sphere: polar angles (rad)
+    double azimuth = 0.0;            // sphere (rad)
+    std::string mesh_file;           // resolved against the scene file's directory
     double mesh_scale = 1.0;
-    double translate[3] = {0, 0, 0};      // m
+    double translate[3] = {0, 0, 0};                  // m
     double rotation[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}; // row-major placement rotation
-    std::string location;                 // "FILE:LINE:COL" of shell.file, for mesh errors
+    std::string location; // "FILE:LINE:COL" of shell.file, for mesh errors
 };
 
 struct RestStart {};
@@ -86,8 +86,8 @@ struct UniformStart {
     double velocity[3] = {0, 0, 0}; // m/s
 };
 struct SpinStart {
-    double rate = 0.0;            // rad/s
-    double axis[3] = {0, 0, 1};   // unit
+    double rate = 0.0;                           // rad/s
+    double axis[3] = {0, 0, 1};                  // unit
     std::optional<std::array<double, 3>> center; // m; nullopt: reference bounding-box centre
 };
 using InitialCondition =
@@ -108,18 +108,18 @@ struct Scene {
     std::string name;
     double duration = 0.0; // s
 
-    bool static_solve = false;             // scene.static
-    double static_tolerance = 1e-6;        // relative residual
-    long long static_max_iterations = 0;   // steps
+    bool static_solve = false;           // scene.static
+    double static_tolerance = 1e-6;      // relative residual
+    long long static_max_iterations = 0; // steps
 
     ShellSpec shell;
-    double size[2] = {0, 0};        // rectangle side lengths (m)
-    double spacing = 0.0;           // requested (m); 0 for meshes
-    double thickness = 0.0;         // m
+    double size[2] = {0, 0}; // rectangle side lengths (m)
+    double spacing = 0.0;    // requested (m); 0 for meshes
+    double thickness = 0.0;  // m
     Material material;
 
     Rotations rotations = Rotations::finite;
-    double theta_max = 0.0; // rad
+    double theta_max = 0.0;                     // rad
     std::optional<bool> rotary_inertia_scaling; // nullopt: "auto" (on when h < spacing)
 
     double safety = 0.0;        // fraction of the stable step

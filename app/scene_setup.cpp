@@ -33,8 +33,8 @@ ShellGeometry mesh_geometry(const Scene& scene) {
     const ShellSpec& shell = scene.shell;
     std::error_code error;
     if (!std::filesystem::is_regular_file(shell.mesh_file, error))
-        throw InputError(shell.location + ": shell.file: cannot read mesh file " +
-                         shell.mesh_file + ": " +
+        throw InputError(shell.location + ": shell.file: cannot read mesh file " + shell.mesh_file +
+                         ": " +
                          (std::filesystem::exists(shell.mesh_file, error) ? "not a regular file"
                                                                           : "no such file") +
                          "; allowed: an OBJ file, relative to the scene file's directory");
@@ -45,8 +45,9 @@ ShellGeometry mesh_geometry(const Scene& scene) {
         return make_mesh(mesh.vertices, mesh.triangles);
     } catch (const std::invalid_argument& reason) {
         throw InputError(shell.location + ": shell.file: " + shell.mesh_file + ": " +
-                         reason.what() + "; allowed: a manifold triangle mesh, every vertex in "
-                                         "a face, no degenerate triangles");
+                         reason.what() +
+                         "; allowed: a manifold triangle mesh, every vertex in "
+                         "a face, no degenerate triangles");
     }
 }
 
@@ -330,8 +331,7 @@ Setup build_setup(const Scene& scene) {
     for (const ProbeSpec& spec : scene.probes) {
         const std::array<double, 3> point =
             spec.on_plate ? placed_point(scene, spec.at)
-                                           : std::array<double, 3>{spec.at[0], spec.at[1],
-                                                                   spec.at[2]};
+                          : std::array<double, 3>{spec.at[0], spec.at[1], spec.at[2]};
         Probe probe;
         probe.name = spec.name;
         probe.master = nearest_master(setup.model, point.data());

@@ -48,8 +48,8 @@ RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& fac
     if (facts.relaxation) summary.energy_rel_error_max = std::numeric_limits<double>::quiet_NaN();
     if (facts.relaxation)
         summary.static_solve = StaticSummary{facts.relaxation->converged, facts.relaxation->steps,
-                                             facts.relaxation->resets,
-                                             facts.relaxation->residual, facts.static_tolerance};
+                                             facts.relaxation->resets, facts.relaxation->residual,
+                                             facts.static_tolerance};
     for (std::size_t p = 0; p < run.probes().size(); ++p) {
         const Probe& probe = run.probes()[p];
         const ProbeHistory& history = run.probe_history(p);
@@ -69,18 +69,17 @@ RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& fac
 
 std::string summary_text(const RunSummary& s) {
     std::string text = s.scene + ": " + (s.ok ? "ok" : "FAILED: " + s.message) + "\n";
-    const std::string cells = s.geometry == "rectangle" ? ", " + std::to_string(s.cells[0]) +
-                                                              " x " + std::to_string(s.cells[1]) +
-                                                              " cells"
-                                                        : "";
+    const std::string cells =
+        s.geometry == "rectangle"
+            ? ", " + std::to_string(s.cells[0]) + " x " + std::to_string(s.cells[1]) + " cells"
+            : "";
     const std::string requested =
-        s.spacing_requested > 0.0 ? " (requested " + format_number(s.spacing_requested) + ")"
-                                  : "";
+        s.spacing_requested > 0.0 ? " (requested " + format_number(s.spacing_requested) + ")" : "";
     text += "  " + s.geometry + ", masters " + std::to_string(s.masters) + ", slaves " +
             std::to_string(s.slaves) + cells + ", spacing " + format_number(s.spacing) + " m" +
             requested + ", " + s.rotations + " rotations, rotary inertia " +
-            (s.rotary_inertia_scaling ? "scaled" : "not scaled") + " (" +
-            s.rotary_inertia_reason + ")\n";
+            (s.rotary_inertia_scaling ? "scaled" : "not scaled") + " (" + s.rotary_inertia_reason +
+            ")\n";
     text += "  steps " + std::to_string(s.steps) + ", dt " + format_number(s.dt) + " s (" +
             format_number(s.safety) + " x stable " + format_number(s.dt_stable) + " s), t " +
             format_number(s.time_reached) +

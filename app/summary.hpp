@@ -59,7 +59,7 @@ struct RunFacts {
     double end_time = 0.0;  // s
     double wall_s = 0.0;    // s spent stepping
     int threads = 1;
-    std::string failure; // empty when the run finished
+    std::string failure;                        // empty when the run finished
     std::optional<RelaxationResult> relaxation; // a static solve
     double static_tolerance = 0.0;
 };

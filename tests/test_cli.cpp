@@ -235,3 +235,153 @@ TEST_CASE("a failed write leaves the earlier summary.json intact", "[cli][run]")
     CHECK(read_text(out + "/summary.json") == earlier_summary);
     CHECK(read_text(out + "/timeseries.csv") == earlier_csv);
 }
+
+namespace {
+
+// A small thick cantilever (nu = 0, a beam) under a tip line load, solved statically.
+const std::string static_beam = R"(
+[scene]
+name = "beam"
+static = true
+[shell]
+size = [2.0, 0.4]
+spacing = 0.2
+thickness = 0.4
+[material]
+young = 1.0e7
+poisson = 0.0
+density = 1000.0
+[[constraint]]
+type = "clamp"
+edge = "x-"
+[[load]]
+type = "line"
+edge = "x+"
+force = [0.0, 0.0, -25.0]
+[[probe]]
+name = "tip"
+at = [2.0, 0.2]
+)";
+
+const std::string gravity_plate = R"(
+[scene]
+name = "gravity_plate"
+duration = 0.05
+[shell]
+size = [2.0, 1.0]
+spacing = 0.2
+thickness = 0.1
+[material]
+young = 1.0e9
+poisson = 0.3
+density = 1000.0
+[[constraint]]
+type = "clamp"
+edge = "x-"
+[[load]]
+type = "gravity"
+acceleration = [0.0, 0.0, -9.81]
+[[probe]]
+name = "tip"
+at = [2.0, 0.5]
+)";
+
+} // namespace
+
+TEST_CASE("hmps run solves a static scene and reports it", "[cli][run][static]") {
+    ScratchDirectory directory;
+    write_text(directory.file("beam.toml"), static_beam);
+    const std::string out = directory.file("out");
+    const CommandResult result = run_hmps(
+        {"run", directory.file("beam.toml"), "--out", out, "--set", "load[0].ramp.duration=0.05"});
+    INFO(result.err);
+    REQUIRE(result.exit_code == 0);
+    CHECK_THAT(result.out, Contains("static solve converged") &&
+                               Contains("rotary inertia not scaled (auto: h >= spacing)") &&
+                               Contains("probe tip") && Contains("displacement"));
+    const Json summary = parse_json(read_text(out + "/summary.json"));
+    const Json& solve = summary["static"];
+    CHECK(solve["converged"].boolean);
+    CHECK(solve["iterations"].number > 0);
+    CHECK(solve["resets"].number > 0);
+    CHECK(solve["residual"].number <= solve["tolerance"].number);
+    CHECK(solve["tolerance"].number == 1e-6);
+    CHECK(summary["time_reached"].number >= 0.05); // the ramp ran to its end
+    CHECK(summary["rotary_inertia_reason"].string == "auto: h >= spacing");
+    CHECK(summary["geometry"].string == "rectangle");
+    // Timoshenko: P L^3/(3 E I) + P L/(k G A) with P = 25 N/m x 0.4 m.
+    const double expected = 10.0 * 8.0 / (3.0 * 1e7 * 0.4 * 0.064 / 12.0) +
+                            10.0 * 2.0 / (5.0 / 6.0 * 0.5e7 * 0.4 * 0.4);
+    const Json& u = summary["probes"]["tip"]["displacement"];
+    CHECK(-u.array[2].number == Approx(expected).epsilon(0.03));
+}
+
+TEST_CASE("a static solve that does not converge exits 3 naming the keys to change",
+          "[cli][run][static]") {
+    ScratchDirectory directory;
+    write_text(directory.file("beam.toml"), static_beam);
+    const CommandResult result =
+        run_hmps({"run", directory.file("beam.toml"), "--out", directory.file("out"), "--set",
+                  "static.max_iterations=10", "--quiet"});
+    CHECK(result.exit_code == 3);
+    CHECK(std::count(result.err.begin(), result.err.end(), '\n') == 1);
+    CHECK_THAT(result.err, Contains("did not converge in 10 iterations") &&
+                               Contains("static.max_iterations") && Contains("static.tolerance"));
+    const Json summary = parse_json(read_text(directory.file("out") + "/summary.json"));
+    CHECK_FALSE(summary["static"]["converged"].boolean);
+    CHECK(summary["status"].string == "failed");
+}
+
+TEST_CASE("a static scene takes no end time and cannot be rendered", "[cli][static][errors]") {
+    ScratchDirectory directory;
+    write_text(directory.file("beam.toml"), static_beam);
+    const CommandResult until = run_hmps(
+        {"run", directory.file("beam.toml"), "--until", "1", "--out", directory.file("o")});
+    check_one_line_error(until);
+    CHECK_THAT(until.err, Contains("--until") && Contains("static"));
+    const CommandResult render = run_hmps({"render", directory.file("beam.toml"), "--frames",
+                                           directory.file("frames"), "--out", directory.file("o")});
+    check_one_line_error(render);
+    CHECK_THAT(render.err, Contains("scene.static"));
+}
+
+TEST_CASE("a sudden load from rest runs clean; an unstable step exits 3", "[cli][run][energy]") {
+    ScratchDirectory directory;
+    write_text(directory.file("plate.toml"), gravity_plate);
+    const CommandResult ok =
+        run_hmps({"run", directory.file("plate.toml"), "--out", directory.file("ok"), "--quiet"});
+    INFO(ok.err);
+    CHECK(ok.exit_code == 0);
+    const Json summary = parse_json(read_text(directory.file("ok") + "/summary.json"));
+    CHECK(summary["energy_initial"].number == 0.0);
+    CHECK(summary["external_work"].number > 0.0);
+    CHECK(summary["energy_rel_error_max"].number < 0.01);
+    CHECK(summary["probes"]["tip"]["displacement"].array[2].number < 0.0); // sagging
+
+    const CommandResult unstable =
+        run_hmps({"run", directory.file("plate.toml"), "--out", directory.file("bad"), "--set",
+                  "time.safety=1.5", "--quiet"});
+    CHECK(unstable.exit_code == 3);
+    CHECK_THAT(unstable.err, Contains("numerical failure") && Contains("time.safety (now 1.5)"));
+}
+
+TEST_CASE("summary states the geometry and why rotary inertia is scaled", "[cli][run]") {
+    ScratchDirectory directory;
+    write_text(directory.file("cylinder.toml"),
+               "[scene]\nduration = 0.001\n[shell]\ngeometry = \"cylinder\"\nradius = 1.0\n"
+               "length = 1.0\nspacing = 0.5\nthickness = 0.01\n[material]\nyoung = 1e6\n"
+               "poisson = 0.3\ndensity = 1000.0\n[[probe]]\nname = \"top\"\nat = [0.5, 0, 1]\n");
+    const CommandResult result = run_hmps({"run", directory.file("cylinder.toml"), "--out",
+                                           directory.file("out"), "--vtk", directory.file("vtk")});
+    INFO(result.err);
+    REQUIRE(result.exit_code == 0);
+    CHECK_THAT(result.out,
+               Contains("cylinder") && Contains("rotary inertia scaled (auto: h < spacing)"));
+    const Json summary = parse_json(read_text(directory.file("out") + "/summary.json"));
+    CHECK(summary["geometry"].string == "cylinder");
+    CHECK(summary["cells"].kind == Json::Kind::null);
+    CHECK(summary["rotary_inertia_scaling"].boolean);
+    CHECK(summary["rotary_inertia_reason"].string == "auto: h < spacing");
+    CHECK(std::abs(summary["probes"]["top"]["displacement"].array[2].number) < 1e-12);
+    CHECK(std::filesystem::exists(directory.file("vtk") + "/cylinder.pvd"));
+}

@@ -188,8 +188,8 @@ density = 1000.0
 struct SceneFiles {
     ScratchDirectory directory;
     std::string path;
-    SceneFiles(const std::string& text, const std::vector<std::pair<std::string, std::string>>&
-                                            extra_files = {}) {
+    SceneFiles(const std::string& text,
+               const std::vector<std::pair<std::string, std::string>>& extra_files = {}) {
         path = directory.file("scene.toml");
         write_text(path, text);
         for (const auto& [name, content] : extra_files)
@@ -413,9 +413,8 @@ at = [2.0, 0.2]
     const double dt = setup.dt;
     Run run(std::move(setup.model), std::move(setup.state), std::move(setup.probes),
             settings_for(setup, 1.0));
-    const RelaxationResult result =
-        run.relax({.dt = dt, .tolerance = scene.static_tolerance,
-                   .max_steps = scene.static_max_iterations});
+    const RelaxationResult result = run.relax(
+        {.dt = dt, .tolerance = scene.static_tolerance, .max_steps = scene.static_max_iterations});
     REQUIRE(result.converged);
     CHECK(run.state().time >= 0.1); // the ramp finished
     const double load = q * width, inertia = width * h * h * h / 12.0;

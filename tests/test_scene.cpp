@@ -642,7 +642,8 @@ plane = { point = [0, 0, 0], normal = [-1, 0, 0] }
 
 TEST_CASE("keys the chosen geometry or type does not use are errors", "[scene][errors]") {
     SECTION("radius with a rectangle") {
-        const std::string text = replaced(cantilever, "thickness = 2.0", "thickness = 2.0\nradius = 1");
+        const std::string text =
+            replaced(cantilever, "thickness = 2.0", "thickness = 2.0\nradius = 1");
         const Attempt attempt = input_error(text);
         check_located(attempt, text, "radius", "shell.radius");
         CHECK_THAT(attempt.message, Contains("not used by geometry \"rectangle\"") &&
@@ -650,8 +651,8 @@ TEST_CASE("keys the chosen geometry or type does not use are errors", "[scene][e
     }
     SECTION("size with a cylinder") {
         const Attempt attempt = input_error(cylinder, {"shell.size=[1, 1]"});
-        CHECK_THAT(attempt.message, Contains("--set shell.size") &&
-                                        Contains("not used by geometry \"cylinder\""));
+        CHECK_THAT(attempt.message,
+                   Contains("--set shell.size") && Contains("not used by geometry \"cylinder\""));
     }
     SECTION("spacing with a mesh") {
         const std::string text =
@@ -661,18 +662,20 @@ TEST_CASE("keys the chosen geometry or type does not use are errors", "[scene][e
         check_located(attempt, text, "spacing", "shell.spacing");
     }
     SECTION("a normal on a clamp") {
-        const std::string text = replaced(cantilever, "edge = \"x-\"", "edge = \"x-\"\nnormal = [1, 0, 0]");
+        const std::string text =
+            replaced(cantilever, "edge = \"x-\"", "edge = \"x-\"\nnormal = [1, 0, 0]");
         const Attempt attempt = input_error(text);
         check_located(attempt, text, "normal", "constraint[0].normal");
         CHECK_THAT(attempt.message, Contains("not used by constraint type \"clamp\""));
     }
     SECTION("a selection on a gravity load") {
         const std::string text =
-            cantilever + "\n[[load]]\ntype = \"gravity\"\nacceleration = [0, 0, -1]\nedge = \"x+\"\n";
+            cantilever +
+            "\n[[load]]\ntype = \"gravity\"\nacceleration = [0, 0, -1]\nedge = \"x+\"\n";
         const Attempt attempt = input_error(text);
         check_located(attempt, text, "edge = \"x+\"", "load[0].edge");
-        CHECK_THAT(attempt.message, Contains("not used by load type \"gravity\"") &&
-                                        Contains("acceleration, ramp"));
+        CHECK_THAT(attempt.message,
+                   Contains("not used by load type \"gravity\"") && Contains("acceleration, ramp"));
     }
     SECTION("an obstacle key of another type") {
         const std::string text = cylinder + "[[obstacle]]\ntype = \"sphere\"\ncenter = [0, 0, 0]\n"
@@ -682,7 +685,8 @@ TEST_CASE("keys the chosen geometry or type does not use are errors", "[scene][e
     }
     SECTION("contact settings without obstacles") {
         const Attempt attempt = input_error(cylinder, {"contact.friction=0.2"});
-        CHECK_THAT(attempt.message, Contains("--set contact.friction") && Contains("no [[obstacle]]"));
+        CHECK_THAT(attempt.message,
+                   Contains("--set contact.friction") && Contains("no [[obstacle]]"));
     }
     SECTION("an edge on a curved shell") {
         const std::string text = cylinder + "[[constraint]]\ntype = \"clamp\"\nedge = \"x-\"\n";
@@ -725,9 +729,9 @@ TEST_CASE("new keys out of range or inconsistent are rejected", "[scene][errors]
         CHECK_THAT(attempt.message, Contains("shell.rotate_axis") && Contains("zero"));
     }
     SECTION("a negative ramp duration") {
-        const Attempt attempt = input_error(
-            cantilever + "[[load]]\ntype = \"gravity\"\nacceleration = [0, 0, -1]\n",
-            {"load[0].ramp.duration=-1"});
+        const Attempt attempt =
+            input_error(cantilever + "[[load]]\ntype = \"gravity\"\nacceleration = [0, 0, -1]\n",
+                        {"load[0].ramp.duration=-1"});
         CHECK_THAT(attempt.message, Contains("--set load[0].ramp.duration") && Contains(">= 0"));
     }
     SECTION("negative damping") {
@@ -736,23 +740,27 @@ TEST_CASE("new keys out of range or inconsistent are rejected", "[scene][errors]
     }
     SECTION("rotary_inertia_scaling neither auto nor a bool") {
         const Attempt attempt = input_error(cantilever, {"model.rotary_inertia_scaling=sometimes"});
-        CHECK_THAT(attempt.message, Contains("\"sometimes\"") && Contains("\"auto\", true or false"));
+        CHECK_THAT(attempt.message,
+                   Contains("\"sometimes\"") && Contains("\"auto\", true or false"));
     }
     SECTION("a symmetry without a normal or a plane") {
-        const std::string text = cantilever + "\n[[constraint]]\ntype = \"symmetry\"\nedge = \"y-\"\n";
+        const std::string text =
+            cantilever + "\n[[constraint]]\ntype = \"symmetry\"\nedge = \"y-\"\n";
         const Attempt attempt = input_error(text);
         check_located(attempt, text, "[[constraint]]\ntype = \"symmetry\"", "constraint[1]");
         CHECK_THAT(attempt.message, Contains("normal"));
     }
     SECTION("two selections") {
         const std::string text =
-            cantilever + "\n[[load]]\ntype = \"point\"\nforce = [0, 0, 1]\nat = [1, 1]\nedge = \"x+\"\n";
+            cantilever +
+            "\n[[load]]\ntype = \"point\"\nforce = [0, 0, 1]\nat = [1, 1]\nedge = \"x+\"\n";
         const Attempt attempt = input_error(text);
         CHECK_THAT(attempt.message, Contains("load[0]") && Contains("both edge and at"));
     }
     SECTION("box corners of different dimension") {
         const Attempt attempt = input_error(
-            cantilever + "\n[[constraint]]\ntype = \"free\"\nbox = { min = [0, 0], max = [1, 1, 1] }\n");
+            cantilever +
+            "\n[[constraint]]\ntype = \"free\"\nbox = { min = [0, 0], max = [1, 1, 1] }\n");
         CHECK_THAT(attempt.message, Contains("constraint[1].box.max") && Contains("both [x, y]"));
     }
 }
@@ -760,28 +768,28 @@ TEST_CASE("new keys out of range or inconsistent are rejected", "[scene][errors]
 TEST_CASE("a static scene rejects a duration and static keys need a static scene",
           "[scene][errors]") {
     SECTION("static with a duration") {
-        const std::string text = replaced(cantilever, "duration = 20.0", "duration = 20.0\nstatic = true");
+        const std::string text =
+            replaced(cantilever, "duration = 20.0", "duration = 20.0\nstatic = true");
         const Attempt attempt = input_error(text);
         check_located(attempt, text, "20.0", "scene.duration");
         CHECK_THAT(attempt.message, Contains("static"));
     }
     SECTION("static keys without a static solve") {
         const Attempt attempt = input_error(cantilever, {"static.tolerance=1e-3"});
-        CHECK_THAT(attempt.message, Contains("--set static.tolerance") &&
-                                        Contains("with scene.static = true"));
+        CHECK_THAT(attempt.message,
+                   Contains("--set static.tolerance") && Contains("with scene.static = true"));
     }
 }
 
-TEST_CASE("errors only the built geometry reveals name the entry or the file",
-          "[scene][errors]") {
+TEST_CASE("errors only the built geometry reveals name the entry or the file", "[scene][errors]") {
     SECTION("a load that selects no master") {
         const std::string text = cantilever + "\n[[load]]\ntype = \"point\"\nforce = [0, 0, 1]\n"
                                               "box = { min = [0.1, 0.1], max = [0.2, 0.2] }\n";
         const Attempt attempt = input_error(text, {}, true);
         CHECK_THAT(attempt.message,
                    Contains(attempt.path + ":" + position_at(text, text.rfind("[[load]]")) + ": "));
-        CHECK_THAT(attempt.message, Contains("load[0]") && Contains("selects no master") &&
-                                        Contains("allowed"));
+        CHECK_THAT(attempt.message,
+                   Contains("load[0]") && Contains("selects no master") && Contains("allowed"));
     }
     SECTION("a plane that misses the shell") {
         const Attempt attempt =
@@ -808,10 +816,10 @@ TEST_CASE("errors only the built geometry reveals name the entry or the file",
             "[shell]\ngeometry = \"mesh\"\nfile = \"absent.obj\"\nthickness = 0.1\n" + material;
         write_text(path, text);
         const Scene scene = load_scene(path);
-        CHECK_THROWS_WITH(build_setup(scene),
-                          Contains(path + ":" + position_of(text, "\"absent.obj\"") +
-                                   ": shell.file") &&
-                              Contains(directory.file("absent.obj")) && Contains("no such file"));
+        CHECK_THROWS_WITH(
+            build_setup(scene),
+            Contains(path + ":" + position_of(text, "\"absent.obj\"") + ": shell.file") &&
+                Contains(directory.file("absent.obj")) && Contains("no such file"));
     }
     SECTION("a bad OBJ line names the OBJ file and line") {
         ScratchDirectory directory;
