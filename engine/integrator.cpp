@@ -1,9 +1,11 @@
 #include "integrator.hpp"
 
+#include "damping.hpp"
 #include "director.hpp"
 #include "kernel.hpp"
 #include "loads.hpp"
 #include "partial_supports.hpp"
+#include "prescribed_motion.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -27,6 +29,9 @@ void step(const Model& model, State& state, double dt) {
     const double half = 0.5 * dt;
     const bool small = model.rotations == Rotations::small;
     const bool bare = model.bare_kernel();
+    const bool mass_damping = model.damping.mass > 0.0;
+    const bool viscous = model.damping.strain_rate > 0.0;
+    const bool prescribed = !model.prescribed.empty();
     if (bare) {
         // First half kick and drift fused, per master.
 #pragma omp parallel for schedule(static)
@@ -35,13 +40,21 @@ void step(const Model& model, State& state, double dt) {
             drift_master(model, state, i, dt, small);
         }
     } else {
+        // Mass damping wraps the kicks symmetrically (decay, kick, drift, kick, decay).
+        if (mass_damping) damp_velocities(model, state, half);
         kernel::kick_pass(model, state, half);
         if (!model.projections.empty()) project_velocities(model, state);
+        if (prescribed) begin_prescribed_step(model, state, dt);
+        if (viscous) remember_configuration(state);
 #pragma omp parallel for schedule(static)
         for (int i = 0; i < model.masters; ++i)
             drift_master(model, state, i, dt, small);
+        if (prescribed) place_prescribed(model, state, dt);
     }
-    kernel::slave_pass(model, state);
+    if (viscous)
+        viscous_slave_pass(model, state, dt);
+    else
+        kernel::slave_pass(model, state);
     state.time += dt;
     ++state.step;
     if (bare) {
@@ -51,8 +64,10 @@ void step(const Model& model, State& state, double dt) {
     kernel::gather_pass(model, state, 0.0);
     if (!model.loads.empty())
         apply_loads(model, state, dt); // at t + dt, half-step velocities for the work
+    if (prescribed) finish_prescribed_step(model, state, dt);
     kernel::kick_pass(model, state, half);
     if (!model.projections.empty()) project_velocities(model, state);
+    if (mass_damping) damp_velocities(model, state, half);
 }
 
 } // namespace hmps

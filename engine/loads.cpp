@@ -1,5 +1,6 @@
 #include "loads.hpp"
 
+#include "director.hpp"
 #include "model.hpp"
 #include "state.hpp"
 #include "vec3.hpp"
@@ -66,6 +67,54 @@ double power(const std::vector<double>& force, const std::vector<double>& veloci
     return sum;
 }
 
+bool has_moment(const Model& model) {
+    return std::any_of(model.loads.begin(), model.loads.end(),
+                       [](const Load& load) { return load.kind == LoadKind::moment; });
+}
+
+// Director rate of master i at the start of a step of length dt that has just ended, from
+// the half-step rates, which the drift kept constant: the start director is the end one
+// turned back (finite), or comes from theta - dt theta_rate (small).
+void start_director_rate(const Model& model, const State& state, int i, double dt, double out[3]) {
+    if (model.rotations == Rotations::finite) {
+        const double* w = &state.angular_velocity[3 * i];
+        double d[3] = {state.director[3 * i], state.director[3 * i + 1], state.director[3 * i + 2]};
+        const double rate = vec3::norm(w);
+        if (rate > 0.0) {
+            const double axis[3] = {w[0] / rate, w[1] / rate, w[2] / rate};
+            vec3::rotate(d, axis, -rate * dt);
+        }
+        vec3::cross(w, d, out);
+        return;
+    }
+    const double r1 = state.theta_rate[2 * i], r2 = state.theta_rate[2 * i + 1];
+    const double tx = state.theta[2 * i] - dt * r1, ty = state.theta[2 * i + 1] - dt * r2;
+    // dd/dtheta at the start theta, as director::theta_jacobian.
+    const double c = std::max(std::sqrt(std::max(0.0, 1.0 - tx * tx - ty * ty)), 1e-12);
+    const double* t1 = &model.tangent1[3 * i];
+    const double* t2 = &model.tangent2[3 * i];
+    const double* D = &model.reference_director[3 * i];
+    for (int k = 0; k < 3; ++k)
+        out[k] = (t1[k] - tx / c * D[k]) * r1 + (t2[k] - ty / c * D[k]) * r2;
+}
+
+// Power of the external director forces with the director rates at the start (dt > 0) or
+// the end (dt = 0) of a step.
+double director_power(const Model& model, const State& state, double dt) {
+    double sum = 0;
+    for (int i = 0; i < model.masters; ++i) {
+        const double* f = &state.external_director_force[3 * i];
+        if (f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0) continue;
+        double rate[3];
+        if (dt > 0.0)
+            start_director_rate(model, state, i, dt, rate);
+        else
+            director::director_rate(model, state, i, rate);
+        sum += vec3::dot(f, rate);
+    }
+    return sum;
+}
+
 } // namespace
 
 Load make_load(const Model& model, const LoadSpec& spec) {
@@ -90,7 +139,11 @@ Load make_load(const Model& model, const LoadSpec& spec) {
             load.weights.push_back(model.mass[i] / (model.material.density * model.thickness));
         return load;
     case LoadKind::point:
-        if (spec.masters.empty()) throw std::invalid_argument("point load: selects no master");
+    case LoadKind::moment:
+        if (spec.masters.empty())
+            throw std::invalid_argument(spec.kind == LoadKind::point
+                                            ? "point load: selects no master"
+                                            : "moment load: selects no master");
         load.masters = spec.masters;
         load.weights.assign(spec.masters.size(), 1.0 / static_cast<double>(spec.masters.size()));
         return load;
@@ -113,8 +166,14 @@ Load make_load(const Model& model, const LoadSpec& spec) {
 
 void apply_loads(const Model& model, State& state, double work_dt) {
     std::vector<double>& external = state.external_force;
-    if (work_dt > 0.0) state.external_work += 0.5 * work_dt * power(external, state.velocity);
+    std::vector<double>& external_director = state.external_director_force;
+    const bool moments = has_moment(model);
+    if (work_dt > 0.0) {
+        state.external_work += 0.5 * work_dt * power(external, state.velocity);
+        if (moments) state.external_work += 0.5 * work_dt * director_power(model, state, work_dt);
+    }
     std::fill(external.begin(), external.end(), 0.0);
+    if (moments) std::fill(external_director.begin(), external_director.end(), 0.0);
     for (const Load& load : model.loads) {
         const double factor = load.ramp.factor(state.time);
         if (factor == 0.0) continue;
@@ -134,11 +193,29 @@ void apply_loads(const Model& model, State& state, double work_dt) {
                 for (int k = 0; k < 3; ++k)
                     external[3 * load.masters[m] + k] += factor * load.weights[m] * load.vector[k];
             break;
+        case LoadKind::moment:
+            for (std::size_t m = 0; m < load.masters.size(); ++m) {
+                const int i = load.masters[m];
+                const double scale = factor * load.weights[m];
+                const double torque[3] = {scale * load.vector[0], scale * load.vector[1],
+                                          scale * load.vector[2]};
+                double f[3];
+                vec3::cross(torque, &state.director[3 * i], f);
+                for (int k = 0; k < 3; ++k)
+                    external_director[3 * i + k] += f[k];
+            }
+            break;
         }
     }
-    if (work_dt > 0.0) state.external_work += 0.5 * work_dt * power(external, state.velocity);
+    if (work_dt > 0.0) {
+        state.external_work += 0.5 * work_dt * power(external, state.velocity);
+        if (moments) state.external_work += 0.5 * work_dt * director_power(model, state, 0.0);
+    }
     for (std::size_t k = 0; k < external.size(); ++k)
         state.force[k] += external[k];
+    if (moments)
+        for (std::size_t k = 0; k < external_director.size(); ++k)
+            state.director_force[k] += external_director[k];
 }
 
 } // namespace hmps

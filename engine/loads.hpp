@@ -25,13 +25,18 @@ enum class LoadKind {
     pressure, // pressure (Pa) along the current normal (a follower load) on every face
     point,    // vector = force (N) shared equally by the listed masters
     line,     // vector = force per reference length (N/m) along the listed masters
+    // vector = moment (N m), fixed in space, shared equally by the listed masters; it acts on
+    // their directors as the director force tau x d (so d x f_d = tau for tau perpendicular
+    // to d, and its power is tau . omega).
+    moment,
 };
 
 struct LoadSpec {
     LoadKind kind = LoadKind::gravity;
     double vector[3] = {0, 0, 0};
     double pressure = 0.0;    // Pa, pressure loads only
-    std::vector<int> masters; // point and line loads: where (a line is ordered along itself)
+    std::vector<int> masters; // point, line and moment loads: where (a line is ordered along
+                              // itself)
     Ramp ramp;
 };
 
@@ -40,9 +45,9 @@ struct Load {
     LoadKind kind = LoadKind::gravity;
     double vector[3] = {0, 0, 0};
     double pressure = 0.0;
-    std::vector<int> masters; // empty: every master (gravity, surface) or every face (pressure)
-    std::vector<double>
-        weights; // per listed master: share of the vector (point: 1/n; line: tributary length)
+    std::vector<int> masters;    // empty: every master (gravity, surface) or every face (pressure)
+    std::vector<double> weights; // per listed master: share of the vector (point, moment: 1/n;
+                                 // line: tributary length)
     Ramp ramp;
 };
 
@@ -50,9 +55,11 @@ struct Load {
 // Throws std::invalid_argument naming what is wrong.
 Load make_load(const Model& model, const LoadSpec& spec);
 
-// Recomputes state.external_force at state.time and adds it to state.force. With work_dt > 0
-// (inside a step, velocities at the half step) it first adds the trapezoidal work
-// dt/2 (f_old + f_new) . v to state.external_work.
+// Recomputes state.external_force (and, with moment loads, state.external_director_force) at
+// state.time and adds it to state.force (state.director_force). With work_dt > 0 (inside a
+// step, velocities at the half step) it first adds the trapezoidal work
+// dt/2 (f_old + f_new) . v to state.external_work, for moments dt/2 (f_d,old . d_dot_old +
+// f_d,new . d_dot_new) with the director rates at the start and the end of the step.
 void apply_loads(const Model& model, State& state, double work_dt);
 
 } // namespace hmps

@@ -30,6 +30,7 @@ void check_settings(const ShellGeometry& geometry, const ModelSettings& s) {
         fail("small-rotation bound must lie in (0, 1) rad");
     if (!s.support.empty() && static_cast<int>(s.support.size()) != geometry.masters())
         fail("support list must have one entry per master");
+    check_damping(s.damping);
 }
 
 // Reference tangent frame of a master: t1 is the projection of the global x axis (or y
@@ -276,6 +277,8 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
     for (const LoadSpec& spec : s.loads)
         m.loads.push_back(make_load(m, spec));
     m.projections = make_projections(m, s.partial_supports);
+    add_prescribed_motion(m, s.prescribed);
+    m.damping = s.damping;
     return m;
 }
 

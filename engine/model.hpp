@@ -78,10 +78,15 @@ struct Model {
     std::vector<int> gather_entry;  // stencil entry index
     std::vector<int> entry_slave;   // slave of each stencil entry
 
-    std::vector<Load> loads;             // empty: no load pass
-    std::vector<Projection> projections; // partial supports; empty: no projection pass
-    // True when a step is just the bare kernel (no loads, no projections to apply).
-    bool bare_kernel() const { return loads.empty() && projections.empty(); }
+    std::vector<Load> loads;                      // empty: no load pass
+    std::vector<Projection> projections;          // partial supports; empty: no projection pass
+    std::vector<PrescribedMotionSpec> prescribed; // moving pins and clamps; empty: none
+    DampingSettings damping;
+    // True when a step is just the bare kernel (no loads, projections, prescribed motion or
+    // damping to apply).
+    bool bare_kernel() const {
+        return loads.empty() && projections.empty() && prescribed.empty() && !damping.any();
+    }
 
     // Faces of the reference surface split into triangles (3 masters each), for output
     // and follower pressure.

@@ -1,5 +1,6 @@
 #include "stability.hpp"
 
+#include "damping.hpp"
 #include "forces.hpp"
 #include "state.hpp"
 
@@ -144,7 +145,8 @@ double highest_frequency(const Model& model, int iterations) {
 double stable_time_step(const Model& model) {
     const double omega_max = highest_frequency(model);
     const double measured = omega_max > 0 ? 2.0 / omega_max : formula_time_step(model);
-    return std::min(formula_time_step(model), measured);
+    // Strain-rate damping lowers the limit; mass damping (an exact decay) does not.
+    return damped_time_step(model, std::min(formula_time_step(model), measured));
 }
 
 } // namespace hmps

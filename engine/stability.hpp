@@ -14,7 +14,8 @@ double formula_time_step(const Model& model);
 // the exact forces. Ritz values approach omega_max from below.
 double highest_frequency(const Model& model, int iterations = 40);
 
-// min(formula_time_step, 2 / highest_frequency): what the run uses before its safety factor.
+// min(formula_time_step, 2 / highest_frequency), lowered by strain-rate damping
+// (damped_time_step): what the run uses before its safety factor.
 double stable_time_step(const Model& model);
 
 } // namespace hmps

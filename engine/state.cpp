@@ -20,8 +20,16 @@ State make_rest_state(const Model& model) {
         state.angular_velocity.assign(3 * n, 0.0);
     }
     state.force.assign(3 * n, 0.0);
-    if (!model.loads.empty()) state.external_force.assign(3 * n, 0.0);
+    if (!model.loads.empty()) {
+        state.external_force.assign(3 * n, 0.0);
+        state.external_director_force.assign(3 * n, 0.0);
+    }
     state.director_force.assign(3 * n, 0.0);
+    if (model.damping.strain_rate > 0.0) {
+        state.previous_position = state.position;
+        state.previous_director = state.director;
+        state.slave_dissipation.assign(model.slaves, 0.0);
+    }
     state.slave_energy.assign(3 * model.slaves, 0.0);
     state.slave_work.assign(15 * model.slaves, 0.0);
     compute_forces(model, state);

@@ -22,8 +22,14 @@ struct State {
     double external_work = 0.0;         // J done by the loads and prescribed motion since t = 0
     double dissipated = 0.0;            // J removed by damping and friction since t = 0
     std::vector<double> director_force; // 3 per master: -dU/dd
-    std::vector<double> slave_energy;   // 3 per slave: membrane, shear, bending (J)
-    std::vector<double> slave_work;     // 15 per slave: dU/d(g1, g2, h1, h2) and director term
+    std::vector<double> external_director_force; // 3 per master, only with loads (moments)
+    // Only with strain-rate damping: the configuration at the start of the step and the
+    // viscous work of each slave over the step.
+    std::vector<double> previous_position, previous_director; // 3 per master
+    std::vector<double> slave_dissipation;                    // 1 per slave (J)
+    double viscous_work = 0.0;        // J, sum of slave_dissipation of the last step
+    std::vector<double> slave_energy; // 3 per slave: membrane, shear, bending (J)
+    std::vector<double> slave_work;   // 15 per slave: dU/d(g1, g2, h1, h2) and director term
 };
 
 // At rest in the reference configuration, forces computed.
