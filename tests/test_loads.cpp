@@ -1,4 +1,5 @@
 // External loads: resultants, follower pressure, ramps, and their work in the energy balance.
+#include "engine/static_solve.hpp"
 #include "physics_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -154,4 +155,103 @@ TEST_CASE("invalid loads are rejected", "[loads]") {
     LoadSpec ramped = spec(LoadKind::gravity, 0, 0, 1);
     ramped.ramp = {-1.0, 0.0};
     CHECK_THROWS_AS(loaded_plate({ramped}), std::invalid_argument);
+}
+
+namespace {
+
+// 1 m x 0.25 m strip (9 x 3 masters), nu = 0, clamped at x = 0, finite rotations, with a
+// moment about -y shared by the x = L edge: pure bending, EI = E b h^3 / 12.
+struct MomentStrip {
+    Model model;
+    double bending_stiffness = 0.0; // EI (N m^2)
+    std::vector<int> tip;
+};
+
+MomentStrip moment_strip(double moment, Rotations rotations, Ramp ramp = {}) {
+    const double young = 1.0e6, width = 0.25, thickness = 0.05;
+    const ShellGeometry g = make_rectangle({1.0, width, 0.125});
+    ModelSettings settings;
+    settings.thickness = thickness;
+    settings.material = {young, 0.0, 1000.0};
+    settings.rotations = rotations;
+    settings.rotary_inertia_scaling = true;
+    settings.support.assign(g.masters(), Support::free);
+    for (int i : select_edge(g, Edge::x_min))
+        settings.support[i] = Support::clamp;
+    LoadSpec load = spec(LoadKind::moment, 0, -moment, 0);
+    load.masters = select_edge(g, Edge::x_max);
+    load.ramp = ramp;
+    settings.loads = {load};
+    return {build_model(g, settings), young * width * thickness * thickness * thickness / 12,
+            load.masters};
+}
+
+} // namespace
+
+TEST_CASE("a moment load turns the directors it is shared by", "[moment]") {
+    for (Rotations rotations : {Rotations::small, Rotations::finite}) {
+        const MomentStrip strip = moment_strip(2.0, rotations);
+        const State state = make_rest_state(strip.model);
+        Eigen::Vector3d torque = Eigen::Vector3d::Zero();
+        for (int i : strip.tip) {
+            const Eigen::Vector3d d(&state.director[3 * i]);
+            torque += d.cross(Eigen::Vector3d(&state.external_director_force[3 * i]));
+        }
+        CHECK((torque - Eigen::Vector3d(0, -2.0, 0)).norm() < 1e-14);
+        double force = 0;
+        for (double f : state.external_force)
+            force += std::fabs(f);
+        CHECK(force == 0.0); // a pure couple
+    }
+    LoadSpec empty = spec(LoadKind::moment, 0, 1, 0);
+    CHECK_THROWS_AS(loaded_plate({empty}), std::invalid_argument);
+}
+
+TEST_CASE("an end moment bends a cantilever to M L / EI and M L^2 / (2 EI)", "[moment]") {
+    const double rotation = 0.01; // rad at the tip, small: the linear answers apply
+    for (double scale : {1.0, 2.0}) {
+        const MomentStrip probe = moment_strip(1.0, Rotations::finite);
+        const double moment = scale * rotation * probe.bending_stiffness; // L = 1 m
+        const MomentStrip strip = moment_strip(moment, Rotations::finite);
+        State state = make_rest_state(strip.model);
+        RelaxationSettings relax;
+        relax.dt = 0.9 * stable_time_step(strip.model);
+        const RelaxationResult result = relax_to_static(strip.model, state, relax);
+        REQUIRE(result.converged);
+        double deflection = 0, turn = 0;
+        for (int i : strip.tip) {
+            deflection += state.position[3 * i + 2] / strip.tip.size();
+            turn +=
+                std::atan2(-state.director[3 * i], state.director[3 * i + 2]) / strip.tip.size();
+        }
+        const double EI = strip.bending_stiffness;
+        CHECK(deflection == Approx(moment / (2 * EI)).epsilon(0.002));
+        // The tip director turns 4 % more than the beam: the edge stencil on this coarse
+        // lattice (1.3 % at half the spacing).
+        CHECK(turn == Approx(moment / EI).epsilon(0.05));
+    }
+}
+
+TEST_CASE("total energy minus the work of a ramped moment is conserved", "[moment]") {
+    for (Rotations rotations : {Rotations::small, Rotations::finite}) {
+        const MomentStrip probe = moment_strip(1.0, rotations);
+        const MomentStrip strip =
+            moment_strip(0.05 * probe.bending_stiffness, rotations, Ramp{0.0, 1.0});
+        const auto balance_error = [&](double fraction) {
+            State state = make_rest_state(strip.model);
+            const double dt = fraction * stable_time_step(strip.model);
+            double worst = 0, largest_work = 0;
+            while (state.time < 4.0) {
+                step(strip.model, state, dt);
+                const Energies e = energies(strip.model, state);
+                worst = std::max(worst, std::fabs(e.balance()));
+                largest_work = std::max(largest_work, std::fabs(e.external_work));
+            }
+            REQUIRE(largest_work > 0);
+            return worst / largest_work;
+        };
+        const double coarse = balance_error(0.5), fine = balance_error(0.25);
+        CHECK(coarse < 1e-4);
+        CHECK(coarse / fine == Approx(4.0).epsilon(0.25)); // second order in dt
+    }
 }
