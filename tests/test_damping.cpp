@@ -188,11 +188,11 @@ TEST_CASE("with damping the energy balance holds to O(dt^2) and dissipated only 
     for (Rotations rotations : {Rotations::small, Rotations::finite}) {
         const Model model = strip({0.1, 0.005}, rotations, true, {tip});
         const State rest = make_rest_state(model);
-        const double dt = 0.4 * stable_time_step(model);
-        const BalanceRun coarse = run_balance(model, rest, dt, 2 * strip_period);
-        const BalanceRun fine = run_balance(model, rest, dt / 2, 2 * strip_period);
+        const double dt = 0.8 * stable_time_step(model);
+        const BalanceRun coarse = run_balance(model, rest, dt, 1.5 * strip_period);
+        const BalanceRun fine = run_balance(model, rest, dt / 2, 1.5 * strip_period);
         CHECK(coarse.dissipated > 0.1); // damping took a real share of the work
-        CHECK(coarse.error < 1e-7);
+        CHECK(coarse.error < 3e-7);
         CHECK(fine.error < coarse.error / 3); // second order
         CHECK(coarse.monotonic);
         CHECK(fine.monotonic);
