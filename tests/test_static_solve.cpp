@@ -32,7 +32,6 @@ StaticAnswer solve_tip_load(double load, Rotations rotations) {
     const Model model = build_model(g, settings);
     State state = make_rest_state(model);
     RelaxationSettings relax;
-    relax.dt = 0.9 * stable_time_step(model);
     relax.tolerance = 1e-6;
     StaticAnswer answer;
     answer.result = relax_to_static(model, state, relax);
@@ -65,12 +64,14 @@ TEST_CASE("the static solve rejects a bad step or tolerance", "[static]") {
     PlateSpec spec;
     const Model model = plate_model(spec);
     State state = make_rest_state(model);
-    CHECK_THROWS_AS(relax_to_static(model, state, RelaxationSettings{0.0, 1e-6, 10}),
+    CHECK_THROWS_AS(relax_to_static(model, state, RelaxationSettings{0.0, 10, 1}),
                     std::invalid_argument);
-    CHECK_THROWS_AS(relax_to_static(model, state, RelaxationSettings{1e-3, 0.0, 10}),
+    CHECK_THROWS_AS(relax_to_static(model, state, RelaxationSettings{1e-6, 0, 1}),
+                    std::invalid_argument);
+    CHECK_THROWS_AS(relax_to_static(model, state, RelaxationSettings{1e-6, 10, 0}),
                     std::invalid_argument);
     // A state already in equilibrium converges at once.
-    const RelaxationResult rest = relax_to_static(model, state, RelaxationSettings{1e-6, 1e-6, 10});
+    const RelaxationResult rest = relax_to_static(model, state, RelaxationSettings{1e-6, 10, 1});
     CHECK(rest.converged);
     CHECK(rest.residual == 0.0);
 }
