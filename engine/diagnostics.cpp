@@ -29,6 +29,8 @@ Energies energies(const Model& model, const State& state) {
         e.shear += state.slave_energy[3 * s + 1];
         e.bending += state.slave_energy[3 * s + 2];
     }
+    for (double u : state.contact_energy) // empty without contact
+        e.contact += u;
     return e;
 }
 

@@ -1,5 +1,6 @@
 #include "forces.hpp"
 
+#include "contact.hpp"
 #include "kernel.hpp"
 #include "loads.hpp"
 
@@ -9,6 +10,7 @@ void compute_forces(const Model& model, State& state) {
     kernel::slave_pass(model, state);
     kernel::gather_pass(model, state, 0.0);
     if (!model.loads.empty()) apply_loads(model, state, 0.0);
+    if (model.contact.active()) add_contact_forces(model, state);
 }
 
 void slave_membrane_strain(const Model& model, const State& state, int slave, double out[9]) {

@@ -1,5 +1,6 @@
 #include "integrator.hpp"
 
+#include "contact.hpp"
 #include "director.hpp"
 #include "kernel.hpp"
 #include "loads.hpp"
@@ -27,6 +28,9 @@ void step(const Model& model, State& state, double dt) {
     const double half = 0.5 * dt;
     const bool small = model.rotations == Rotations::small;
     const bool bare = model.bare_kernel();
+    // Half of the friction after each half kick: a sticking master then drifts with zero
+    // velocity instead of creeping by dt/2 of the tangential force each step.
+    const bool friction = model.contact.friction > 0.0 && !model.contact.obstacles.empty();
     if (bare) {
         // First half kick and drift fused, per master.
 #pragma omp parallel for schedule(static)
@@ -36,6 +40,7 @@ void step(const Model& model, State& state, double dt) {
         }
     } else {
         kernel::kick_pass(model, state, half);
+        if (friction) apply_friction(model, state, half, half); // normal forces at t
         if (!model.projections.empty()) project_velocities(model, state);
 #pragma omp parallel for schedule(static)
         for (int i = 0; i < model.masters; ++i)
@@ -51,7 +56,9 @@ void step(const Model& model, State& state, double dt) {
     kernel::gather_pass(model, state, 0.0);
     if (!model.loads.empty())
         apply_loads(model, state, dt); // at t + dt, half-step velocities for the work
+    if (model.contact.active()) add_contact_forces(model, state); // at t + dt: symplectic
     kernel::kick_pass(model, state, half);
+    if (friction) apply_friction(model, state, half, 0.0); // normal forces at t + dt
     if (!model.projections.empty()) project_velocities(model, state);
 }
 

@@ -276,6 +276,7 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
     for (const LoadSpec& spec : s.loads)
         m.loads.push_back(make_load(m, spec));
     m.projections = make_projections(m, s.partial_supports);
+    m.contact = make_contact_model(m, s);
     return m;
 }
 

@@ -80,8 +80,9 @@ struct Model {
 
     std::vector<Load> loads;             // empty: no load pass
     std::vector<Projection> projections; // partial supports; empty: no projection pass
-    // True when a step is just the bare kernel (no loads, no projections to apply).
-    bool bare_kernel() const { return loads.empty() && projections.empty(); }
+    ContactModel contact;                // obstacles and self-contact; inactive: no contact pass
+    // True when a step is just the bare kernel (no loads, projections or contact to apply).
+    bool bare_kernel() const { return loads.empty() && projections.empty() && !contact.active(); }
 
     // Faces of the reference surface split into triangles (3 masters each), for output
     // and follower pressure.

@@ -1,5 +1,6 @@
 #include "stability.hpp"
 
+#include "contact.hpp"
 #include "forces.hpp"
 #include "state.hpp"
 
@@ -144,7 +145,11 @@ double highest_frequency(const Model& model, int iterations) {
 double stable_time_step(const Model& model) {
     const double omega_max = highest_frequency(model);
     const double measured = omega_max > 0 ? 2.0 / omega_max : formula_time_step(model);
-    return std::min(formula_time_step(model), measured);
+    const double elastic = std::min(formula_time_step(model), measured);
+    if (!model.contact.active()) return elastic;
+    // The penalty springs add their squared frequency to the elastic one (a master in contact
+    // sees both); at rest out of contact the Lanczos estimate does not see them.
+    return 2.0 / std::sqrt(4.0 / (elastic * elastic) + contact_frequency_squared(model));
 }
 
 } // namespace hmps

@@ -24,6 +24,7 @@ State make_rest_state(const Model& model) {
     state.director_force.assign(3 * n, 0.0);
     state.slave_energy.assign(3 * model.slaves, 0.0);
     state.slave_work.assign(15 * model.slaves, 0.0);
+    allocate_contact_buffers(model, state);
     compute_forces(model, state);
     return state;
 }

@@ -24,6 +24,16 @@ struct State {
     std::vector<double> director_force; // 3 per master: -dU/dd
     std::vector<double> slave_energy;   // 3 per slave: membrane, shear, bending (J)
     std::vector<double> slave_work;     // 15 per slave: dU/d(g1, g2, h1, h2) and director term
+
+    // Contact (engine/contact.hpp), allocated only when the model has obstacles or
+    // self-contact: penalty energy per master, obstacle normal force per master (for
+    // friction), and the self-contact spatial hash rebuilt every step.
+    std::vector<double> contact_energy;       // 1 per master
+    std::vector<double> contact_normal_force; // 3 per master, with obstacles
+    std::vector<int> hash_cell;               // 3 per master: grid cell of the position
+    std::vector<int> hash_bucket;             // 1 per master
+    std::vector<int> hash_start;              // buckets + 1 offsets into hash_master
+    std::vector<int> hash_master;             // masters sorted by bucket, in master order
 };
 
 // At rest in the reference configuration, forces computed.
