@@ -99,7 +99,9 @@ void allocate_self_contact_buffers(const Model& model, State& state) {
 void add_self_contact_forces(const Model& model, State& state) {
     const SelfContactModel& sc = model.contact.self;
     const int n = model.masters, buckets = sc.buckets;
-    const double d = sc.distance, inverse_cell = 1.0 / d;
+    // Cells of twice the contact distance: the ball of radius d about a master then lies in the
+    // 2 x 2 x 2 cells on the side of its cell's centre where it sits (8 lookups instead of 27).
+    const double d = sc.distance, inverse_cell = 0.5 / d;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < n; ++i) {
         int* cell = &state.hash_cell[3 * i];
@@ -130,10 +132,13 @@ void add_self_contact_forces(const Model& model, State& state) {
         const int* excluded_end = sc.exclusion_master.data() + sc.exclusion_offset[i + 1];
         double f[3] = {0, 0, 0}, energy = 0.0;
         bool touching = false;
-        for (int dz = -1; dz <= 1; ++dz)
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) {
-                    const int cell[3] = {home[0] + dx, home[1] + dy, home[2] + dz};
+        int low[3];
+        for (int k = 0; k < 3; ++k)
+            low[k] = home[k] - (x[k] * inverse_cell - home[k] < 0.5 ? 1 : 0);
+        for (int dz = 0; dz <= 1; ++dz)
+            for (int dy = 0; dy <= 1; ++dy)
+                for (int dx = 0; dx <= 1; ++dx) {
+                    const int cell[3] = {low[0] + dx, low[1] + dy, low[2] + dz};
                     const int b = bucket_of(cell, buckets);
                     for (int q = start[b]; q < start[b + 1]; ++q) {
                         const int j = state.hash_master[q];
