@@ -10,9 +10,10 @@
 #include <catch2/catch.hpp>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <functional>
+#include <string>
 
 using namespace hmps;
 using namespace hmps::test;
