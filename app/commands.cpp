@@ -117,7 +117,6 @@ int execute_static(const CommandOptions& options, const Console& console, const 
     if (vtk) vtk->write(run.state().time, vtk_polydata(run.model(), run.state()));
 
     RelaxationSettings relaxation;
-    relaxation.dt = setup.dt;
     relaxation.tolerance = scene.static_tolerance;
     relaxation.max_steps = scene.static_max_iterations;
     RunFacts facts;

@@ -715,7 +715,7 @@ const KeySpec load_keys[] = {
      .kind = ValueKind::vec3,
      .unit = "N m",
      .only_for = "moment",
-     .description = "Total moment, shared equally by the selected masters."},
+     .description = "Total moment, fixed in space, shared by the selected masters in proportion to their tributary areas (uniform per length along an edge)."},
     only_for(edge_key, concentrated),
     only_for(box_key, concentrated),
     only_for(box_min_key, concentrated),

@@ -183,14 +183,6 @@ std::vector<Support> supports(const Selector& select, const Scene& scene) {
     return support;
 }
 
-// PLACEHOLDER until the engine has LoadKind::moment (merged from the moment-load branch):
-// replace this function's body with the LoadSpec of a moment load.
-LoadSpec moment_load(const LoadEntry& entry, const std::vector<int>& /*masters*/) {
-    throw InputError(entry.location + ": " + entry.label +
-                     ": type \"moment\" is not available yet in this build; allowed: "
-                     "gravity, surface, pressure, point, line");
-}
-
 std::vector<LoadSpec> loads(const Selector& select, const Scene& scene) {
     std::vector<LoadSpec> specs;
     for (const LoadEntry& entry : scene.loads) {
@@ -198,17 +190,13 @@ std::vector<LoadSpec> loads(const Selector& select, const Scene& scene) {
         if (entry.type == LoadType::point || entry.type == LoadType::line ||
             entry.type == LoadType::moment)
             masters = select(entry.selection, entry.location, entry.label);
-        if (entry.type == LoadType::moment) {
-            specs.push_back(moment_load(entry, masters));
-            continue;
-        }
         if (entry.type == LoadType::line && masters.size() < 2)
             throw InputError(entry.location + ": " + entry.label +
                              ": a line load selects only 1 master; allowed: a selection of at "
                              "least 2 masters along a line (edge, box or plane)");
         LoadSpec spec;
         constexpr LoadKind kinds[] = {LoadKind::gravity, LoadKind::surface, LoadKind::pressure,
-                                      LoadKind::point, LoadKind::line};
+                                      LoadKind::point,   LoadKind::line,    LoadKind::moment};
         spec.kind = kinds[static_cast<int>(entry.type)];
         std::copy_n(entry.vector, 3, spec.vector);
         spec.pressure = entry.pressure;

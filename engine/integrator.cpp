@@ -1,5 +1,6 @@
 #include "integrator.hpp"
 
+#include "contact.hpp"
 #include "damping.hpp"
 #include "director.hpp"
 #include "kernel.hpp"
@@ -32,6 +33,9 @@ void step(const Model& model, State& state, double dt) {
     const bool mass_damping = model.damping.mass > 0.0;
     const bool viscous = model.damping.strain_rate > 0.0;
     const bool prescribed = !model.prescribed.empty();
+    // Half of the friction after each half kick: a sticking master then drifts with zero
+    // velocity instead of creeping by dt/2 of the tangential force each step.
+    const bool friction = model.contact.friction > 0.0 && !model.contact.obstacles.empty();
     if (bare) {
         // First half kick and drift fused, per master.
 #pragma omp parallel for schedule(static)
@@ -43,6 +47,7 @@ void step(const Model& model, State& state, double dt) {
         // Mass damping wraps the kicks symmetrically (decay, kick, drift, kick, decay).
         if (mass_damping) damp_velocities(model, state, half);
         kernel::kick_pass(model, state, half);
+        if (friction) apply_friction(model, state, half, half); // normal forces at t
         if (!model.projections.empty()) project_velocities(model, state);
         if (prescribed) begin_prescribed_step(model, state, dt);
         if (viscous) remember_configuration(state);
@@ -64,8 +69,10 @@ void step(const Model& model, State& state, double dt) {
     kernel::gather_pass(model, state, 0.0);
     if (!model.loads.empty())
         apply_loads(model, state, dt); // at t + dt, half-step velocities for the work
+    if (model.contact.active()) add_contact_forces(model, state); // at t + dt: symplectic
     if (prescribed) finish_prescribed_step(model, state, dt);
     kernel::kick_pass(model, state, half);
+    if (friction) apply_friction(model, state, half, 0.0); // normal forces at t + dt
     if (!model.projections.empty()) project_velocities(model, state);
     if (mass_damping) damp_velocities(model, state, half);
 }

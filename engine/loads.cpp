@@ -139,14 +139,22 @@ Load make_load(const Model& model, const LoadSpec& spec) {
             load.weights.push_back(model.mass[i] / (model.material.density * model.thickness));
         return load;
     case LoadKind::point:
-    case LoadKind::moment:
-        if (spec.masters.empty())
-            throw std::invalid_argument(spec.kind == LoadKind::point
-                                            ? "point load: selects no master"
-                                            : "moment load: selects no master");
+        if (spec.masters.empty()) throw std::invalid_argument("point load: selects no master");
         load.masters = spec.masters;
         load.weights.assign(spec.masters.size(), 1.0 / static_cast<double>(spec.masters.size()));
         return load;
+    case LoadKind::moment: {
+        // Shared by tributary area, so an end moment on an edge is uniform per unit length: an
+        // equal share would overload the corner masters and twist the edge.
+        if (spec.masters.empty()) throw std::invalid_argument("moment load: selects no master");
+        load.masters = spec.masters;
+        double area = 0.0;
+        for (int i : spec.masters)
+            area += model.mass[i];
+        for (int i : spec.masters)
+            load.weights.push_back(model.mass[i] / area);
+        return load;
+    }
     case LoadKind::line: {
         if (spec.masters.size() < 2)
             throw std::invalid_argument("line load: needs at least 2 masters");

@@ -25,7 +25,8 @@ enum class LoadKind {
     pressure, // pressure (Pa) along the current normal (a follower load) on every face
     point,    // vector = force (N) shared equally by the listed masters
     line,     // vector = force per reference length (N/m) along the listed masters
-    // vector = moment (N m), fixed in space, shared equally by the listed masters; it acts on
+    // vector = moment (N m), fixed in space, shared by the listed masters in proportion to
+    // their tributary areas (masses); it acts on
     // their directors as the director force tau x d (so d x f_d = tau for tau perpendicular
     // to d, and its power is tau . omega).
     moment,

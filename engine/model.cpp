@@ -279,7 +279,7 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
     m.projections = make_projections(m, s.partial_supports);
     add_prescribed_motion(m, s.prescribed);
     m.damping = s.damping;
-    m.obstacles = s.obstacles;
+    m.contact = make_contact_model(m, s);
     return m;
 }
 

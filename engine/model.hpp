@@ -82,17 +82,18 @@ struct Model {
     std::vector<Projection> projections;          // partial supports; empty: no projection pass
     std::vector<PrescribedMotionSpec> prescribed; // moving pins and clamps; empty: none
     DampingSettings damping;
-    // True when a step is just the bare kernel (no loads, projections, prescribed motion or
-    // damping to apply).
+    ContactModel contact; // obstacles and self-contact; inactive: no contact pass
+    // True when a step is just the bare kernel (no loads, projections, prescribed motion,
+    // damping or contact to apply).
     bool bare_kernel() const {
-        return loads.empty() && projections.empty() && prescribed.empty() && !damping.any();
+        return loads.empty() && projections.empty() && prescribed.empty() && !damping.any() &&
+               !contact.active();
     }
 
     // Faces of the reference surface split into triangles (3 masters each), for output
     // and follower pressure.
     std::vector<int> surface_triangles;
 
-    std::vector<Obstacle> obstacles; // as given in the settings
 
     double total_area() const;
     double total_mass() const;

@@ -1,6 +1,7 @@
 #include "stability.hpp"
 
 #include "damping.hpp"
+#include "contact.hpp"
 #include "forces.hpp"
 #include "state.hpp"
 
@@ -145,8 +146,15 @@ double highest_frequency(const Model& model, int iterations) {
 double stable_time_step(const Model& model) {
     const double omega_max = highest_frequency(model);
     const double measured = omega_max > 0 ? 2.0 / omega_max : formula_time_step(model);
+    const double elastic = std::min(formula_time_step(model), measured);
+    // The penalty springs add their squared frequency to the elastic one (a master in contact
+    // sees both); at rest out of contact the Lanczos estimate does not see them.
+    const double undamped =
+        model.contact.active()
+            ? 2.0 / std::sqrt(4.0 / (elastic * elastic) + contact_frequency_squared(model))
+            : elastic;
     // Strain-rate damping lowers the limit; mass damping (an exact decay) does not.
-    return damped_time_step(model, std::min(formula_time_step(model), measured));
+    return damped_time_step(model, undamped);
 }
 
 } // namespace hmps

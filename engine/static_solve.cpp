@@ -1,5 +1,6 @@
 #include "static_solve.hpp"
 
+#include "contact.hpp"
 #include "director.hpp"
 #include "kernel.hpp"
 #include "loads.hpp"
@@ -38,6 +39,11 @@ double residual_of(const Model& model, const State& state,
     for (int i = 0; i < model.masters; ++i) {
         if (!state.external_force.empty())
             applied += vec3::dot(&state.external_force[3 * i], &state.external_force[3 * i]);
+        if (!state.external_director_force.empty()) { // applied moments, as forces at dx
+            double t[3];
+            vec3::cross(&state.director[3 * i], &state.external_director_force[3 * i], t);
+            applied += vec3::dot(t, t) / (model.spacing * model.spacing);
+        }
         internal += vec3::dot(&state.force[3 * i], &state.force[3 * i]);
         if (model.inverse_mass[i] > 0) {
             double f[3];
@@ -216,12 +222,17 @@ class Relaxation {
     void compute_forces(double load_factor) {
         kernel::slave_pass(model_, state_);
         kernel::gather_pass(model_, state_, 0.0);
+        if (model_.contact.active()) add_contact_forces(model_, state_);
         if (model_.loads.empty()) return;
         apply_loads(model_, state_, 0.0);
         if (load_factor == 1.0) return;
         for (std::size_t k = 0; k < state_.force.size(); ++k) {
             state_.force[k] -= (1.0 - load_factor) * state_.external_force[k];
             state_.external_force[k] *= load_factor;
+        }
+        for (std::size_t k = 0; k < state_.external_director_force.size(); ++k) {
+            state_.director_force[k] -= (1.0 - load_factor) * state_.external_director_force[k];
+            state_.external_director_force[k] *= load_factor;
         }
     }
 

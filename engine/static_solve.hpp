@@ -29,8 +29,8 @@ struct RelaxationResult {
 
 // Relative out-of-balance of a state: the larger of |f| over the free translational degrees
 // of freedom and |d x g| / spacing over the free director ones (2-norms over all masters,
-// support-held components removed), each relative to the norm of the applied loads (or,
-// without loads, of the internal force alone).
+// support-held components removed), each relative to the norm of the applied loads (moments
+// counted as forces at the spacing; without loads, of the internal force alone).
 double static_residual(const Model& model, const State& state);
 
 // Relaxes the state in place. Loads act at their final value: the state's time is moved to

@@ -93,7 +93,7 @@ Bounds framing_bounds(const Model& model, const State& state) {
     const Bounds now = current_bounds(state);
     box.lo = glm::min(box.lo, now.lo);
     box.hi = glm::max(box.hi, now.hi);
-    for (const Obstacle& obstacle : model.obstacles) {
+    for (const Obstacle& obstacle : model.contact.obstacles) {
         const Bounds seen = obstacle_bounds(obstacle, reference.centre());
         box.lo = glm::min(box.lo, seen.lo);
         box.hi = glm::max(box.hi, seen.hi);

@@ -260,10 +260,10 @@ void Renderer::Impl::draw_scene(const Model& model, const State& state, const Dr
         surface.draw(model, state, colouring, view);
     }
     planes.clear();
-    for (const Obstacle& obstacle : model.obstacles)
+    for (const Obstacle& obstacle : model.contact.obstacles)
         if (obstacle.kind == ObstacleKind::plane) planes.push_back(ground_on(obstacle, framing));
-    if (options.obstacles && !model.obstacles.empty())
-        obstacles.draw(model.obstacles, depth_push(model.obstacles, longest_edge(model)), planes,
+    if (options.obstacles && !model.contact.obstacles.empty())
+        obstacles.draw(model.contact.obstacles, depth_push(model.contact.obstacles, longest_edge(model)), planes,
                        options.obstacle_colour, background, transform.eye, view);
 
     // Pixel sizes are tuned on 720-line frames and scale with the height.

@@ -215,7 +215,6 @@ TEST_CASE("an end moment bends a cantilever to M L / EI and M L^2 / (2 EI)", "[m
         const MomentStrip strip = moment_strip(moment, Rotations::finite);
         State state = make_rest_state(strip.model);
         RelaxationSettings relax;
-        relax.dt = 0.9 * stable_time_step(strip.model);
         const RelaxationResult result = relax_to_static(strip.model, state, relax);
         REQUIRE(result.converged);
         double deflection = 0, turn = 0;

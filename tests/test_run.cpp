@@ -324,19 +324,33 @@ force = [0, 0, 2.0]
 type = "point"
 box = { min = [0.9, 0.4, -1], max = [1.1, 0.6, 1] }
 force = [1, 0, 0]
+[[load]]
+type = "moment"
+edge = "x+"
+moment = [0, 3.0, 0]
 )");
     const Scene scene = load_scene(files.path);
-    REQUIRE(scene.loads.size() == 3);
+    REQUIRE(scene.loads.size() == 4);
     CHECK(scene.loads[0].ramp.start == 0.1);
     CHECK(scene.constraints[0].normal[1] == 1.0); // from plane.normal
     const Setup setup = build_setup(scene);
-    REQUIRE(setup.model.loads.size() == 3);
+    REQUIRE(setup.model.loads.size() == 4);
     CHECK(setup.model.loads[1].masters.size() == 5); // the x+ edge
     double line_length = 0.0;
     for (double w : setup.model.loads[1].weights)
         line_length += w;
     CHECK(line_length == Approx(1.0)); // N/m over the 1 m edge
     CHECK(setup.model.loads[2].masters.size() == 1);
+    // The end moment is shared by tributary length: the corners carry half a middle share.
+    const Load& moment = setup.model.loads[3];
+    CHECK(moment.kind == LoadKind::moment);
+    REQUIRE(moment.masters.size() == 5);
+    double share = 0.0;
+    for (double w : moment.weights)
+        share += w;
+    CHECK(share == Approx(1.0));
+    CHECK(moment.weights.front() == Approx(0.125));
+    CHECK(moment.weights[2] == Approx(0.25));
     CHECK(setup.model.projections.size() == 9); // the y = 0 row
     int pinned = 0;
     for (int i = 0; i < setup.model.masters; ++i)
@@ -410,11 +424,10 @@ at = [2.0, 0.2]
 )");
     const Scene scene = load_scene(files.path);
     Setup setup = build_setup(scene);
-    const double dt = setup.dt;
     Run run(std::move(setup.model), std::move(setup.state), std::move(setup.probes),
             settings_for(setup, 1.0));
     const RelaxationResult result = run.relax(
-        {.dt = dt, .tolerance = scene.static_tolerance, .max_steps = scene.static_max_iterations});
+        {.tolerance = scene.static_tolerance, .max_steps = scene.static_max_iterations});
     REQUIRE(result.converged);
     CHECK(run.state().time >= 0.1); // the ramp finished
     const double load = q * width, inertia = width * h * h * h / 12.0;

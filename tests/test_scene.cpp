@@ -803,12 +803,6 @@ TEST_CASE("errors only the built geometry reveals name the entry or the file", "
             cantilever + "\n[[load]]\ntype = \"line\"\nforce = [0, 0, 1]\nat = [1, 1]\n", {}, true);
         CHECK_THAT(attempt.message, Contains("load[0]") && Contains("at least 2 masters"));
     }
-    SECTION("a moment load, not available yet") {
-        const Attempt attempt = input_error(
-            cantilever + "\n[[load]]\ntype = \"moment\"\nmoment = [0, 1, 0]\nedge = \"x+\"\n", {},
-            true);
-        CHECK_THAT(attempt.message, Contains("load[0]") && Contains("not available yet"));
-    }
     SECTION("a missing mesh file names the key and the path") {
         ScratchDirectory directory;
         const std::string path = directory.file("scene.toml");
@@ -833,7 +827,7 @@ TEST_CASE("errors only the built geometry reveals name the entry or the file", "
     }
 }
 
-TEST_CASE("--set reaches the new keys, array entries included", "[scene][overrides]") {
+TEST_CASE("overrides from --set reach the new keys, array entries included", "[scene][overrides]") {
     const std::string text =
         cantilever + "\n[[load]]\ntype = \"line\"\nedge = \"x+\"\nforce = [0, 0, -1]\n";
     const Scene scene = loaded(text, {"load[0].ramp.duration=1", "load[0].force=[0, 0, -2]",
