@@ -119,6 +119,7 @@ int execute_static(const CommandOptions& options, const Console& console, const 
     RelaxationSettings relaxation;
     relaxation.tolerance = scene.static_tolerance;
     relaxation.max_steps = scene.static_max_iterations;
+    relaxation.load_steps = scene.static_load_steps;
     RunFacts facts;
     facts.lattice = setup.lattice;
     facts.dt_stable = setup.dt_stable;

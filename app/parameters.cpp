@@ -80,6 +80,16 @@ const KeySpec scene_keys[] = {
      .min = at_least(1),
      .rule = "only with scene.static = true",
      .description = "Relaxation steps before the solve counts as not converged (exit 3)."},
+    {.path = "static.load_steps",
+     .kind = ValueKind::integer,
+     .unit = "-",
+     .presence = Presence::defaulted,
+     .default_value = "1",
+     .min = at_least(1),
+     .rule = "only with scene.static = true",
+     .description = "The loads are applied in this many equal increments, each relaxed to the "
+                    "tolerance before the next: large deflections (finite rotations) follow "
+                    "the equilibrium path instead of jumping to the full load."},
     {.path = "shell.geometry",
      .kind = ValueKind::choice,
      .presence = Presence::defaulted,

@@ -111,6 +111,7 @@ struct Scene {
     bool static_solve = false;           // scene.static
     double static_tolerance = 1e-6;      // relative residual
     long long static_max_iterations = 0; // steps
+    int static_load_steps = 1;           // equal load increments
 
     ShellSpec shell;
     double size[2] = {0, 0}; // rectangle side lengths (m)

@@ -637,6 +637,12 @@ plane = { point = [0, 0, 0], normal = [-1, 0, 0] }
         CHECK(scene.static_solve);
         CHECK(scene.static_tolerance == 1e-4);
         CHECK(scene.static_max_iterations == 1000000);
+        CHECK(scene.static_load_steps == 1);
+    }
+    SECTION("a static scene in load steps") {
+        const Scene scene = loaded(replaced(cantilever, "duration = 20.0", "static = true"),
+                                   {"static.load_steps=8"});
+        CHECK(scene.static_load_steps == 8);
     }
 }
 
@@ -778,6 +784,23 @@ TEST_CASE("a static scene rejects a duration and static keys need a static scene
         const Attempt attempt = input_error(cantilever, {"static.tolerance=1e-3"});
         CHECK_THAT(attempt.message,
                    Contains("--set static.tolerance") && Contains("with scene.static = true"));
+    }
+    SECTION("load steps without a static solve") {
+        const Attempt attempt = input_error(cantilever, {"static.load_steps=4"});
+        CHECK_THAT(attempt.message,
+                   Contains("--set static.load_steps") && Contains("with scene.static = true"));
+    }
+    SECTION("no load steps") {
+        const Attempt attempt =
+            input_error(replaced(cantilever, "duration = 20.0", "static = true"),
+                        {"static.load_steps=0"});
+        CHECK_THAT(attempt.message, Contains("--set static.load_steps") && Contains(">= 1"));
+    }
+    SECTION("a fractional load step count") {
+        const Attempt attempt =
+            input_error(replaced(cantilever, "duration = 20.0", "static = true"),
+                        {"static.load_steps=2.5"});
+        CHECK_THAT(attempt.message, Contains("--set static.load_steps") && Contains("integer"));
     }
 }
 
