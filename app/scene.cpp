@@ -547,7 +547,8 @@ class SceneReader {
             scene.static_load_steps = static_cast<int>(std::min<long long>(
                 keys_.integer("static.load_steps"), std::numeric_limits<int>::max()));
         } else {
-            for (const char* key : {"static.tolerance", "static.max_iterations", "static.load_steps"})
+            for (const char* key :
+                 {"static.tolerance", "static.max_iterations", "static.load_steps"})
                 if (keys_.has(key))
                     keys_.fail(key, "is used only by a static solve", "with scene.static = true");
             scene.duration = keys_.number("scene.duration");

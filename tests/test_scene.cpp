@@ -791,15 +791,13 @@ TEST_CASE("a static scene rejects a duration and static keys need a static scene
                    Contains("--set static.load_steps") && Contains("with scene.static = true"));
     }
     SECTION("no load steps") {
-        const Attempt attempt =
-            input_error(replaced(cantilever, "duration = 20.0", "static = true"),
-                        {"static.load_steps=0"});
+        const Attempt attempt = input_error(
+            replaced(cantilever, "duration = 20.0", "static = true"), {"static.load_steps=0"});
         CHECK_THAT(attempt.message, Contains("--set static.load_steps") && Contains(">= 1"));
     }
     SECTION("a fractional load step count") {
-        const Attempt attempt =
-            input_error(replaced(cantilever, "duration = 20.0", "static = true"),
-                        {"static.load_steps=2.5"});
+        const Attempt attempt = input_error(
+            replaced(cantilever, "duration = 20.0", "static = true"), {"static.load_steps=2.5"});
         CHECK_THAT(attempt.message, Contains("--set static.load_steps") && Contains("integer"));
     }
 }

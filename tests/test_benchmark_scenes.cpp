@@ -1,0 +1,72 @@
+// The validation scenes of scenes/benchmarks/ (run by bench/validation): every one loads and
+// builds, so a change of the scene schema cannot leave them broken unnoticed, and the
+// cheapest, the large-deflection cantilever of Sze, Liu & Lo (2004), runs through the hmps
+// executable against its published tip displacements.
+#include "app_test_support.hpp"
+
+#include "app/scene.hpp"
+#include "app/scene_setup.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+using namespace hmps;
+using namespace hmps::test;
+
+namespace {
+
+const std::filesystem::path benchmarks =
+    std::filesystem::path(HMPS_SOURCE_DIR) / "scenes/benchmarks";
+
+std::vector<std::string> benchmark_scenes() {
+    std::vector<std::string> files;
+    for (const auto& entry : std::filesystem::directory_iterator(benchmarks))
+        if (entry.path().extension() == ".toml") files.push_back(entry.path().string());
+    return files;
+}
+
+} // namespace
+
+TEST_CASE("every benchmark scene loads and builds, its probes on the points they name",
+          "[benchmarks]") {
+    const std::vector<std::string> files = benchmark_scenes();
+    CHECK(files.size() == 5);
+    for (const std::string& file : files) {
+        INFO(file);
+        const Scene scene = load_scene(file);
+        CHECK(scene.static_solve);
+        REQUIRE_FALSE(scene.probes.empty());
+        const Setup setup = build_setup(scene);
+        REQUIRE(setup.probes.size() == scene.probes.size());
+        // The references are at these exact points, so each probe must sit on a master there,
+        // not on the nearest one of a spacing that misses it.
+        for (std::size_t p = 0; p < scene.probes.size(); ++p) {
+            INFO(scene.probes[p].name);
+            for (int k = 0; k < 3; ++k)
+                CHECK(setup.probes[p].reference[k] ==
+                      Approx(scene.probes[p].at[k]).margin(1e-9 * setup.model.spacing));
+        }
+    }
+}
+
+TEST_CASE("the Sze cantilever reaches the published large-deflection tip displacement",
+          "[benchmarks]") {
+    ScratchDirectory directory;
+    const CommandResult result = run_hmps({"run", (benchmarks / "sze_cantilever.toml").string(),
+                                           "--set", "shell.spacing=0.5", "--threads", "1",
+                                           "--quiet", "--out", directory.file("run")});
+    INFO(result.err);
+    REQUIRE(result.exit_code == 0);
+    const Json summary = parse_json(read_text(directory.file("run/summary.json")));
+    CHECK(summary["static"]["converged"].boolean);
+    const std::vector<Json>& u = summary["probes"]["tip"]["displacement"].array;
+    REQUIRE(u.size() == 3);
+    // Sze, Liu & Lo (2004) at P = 4: w = 6.698, -u = 3.286; spacing 0.5 gives -0.6 % and -1.3 %.
+    CHECK(u[2].number == Approx(6.698).epsilon(0.02));
+    CHECK(-u[0].number == Approx(3.286).epsilon(0.02));
+    CHECK(std::abs(u[1].number) < 1e-9);
+}
