@@ -125,9 +125,10 @@ int execute_static(const CommandOptions& options, const Console& console, const 
     facts.dt_stable = setup.dt_stable;
     facts.threads = omp_get_max_threads();
     facts.static_tolerance = scene.static_tolerance;
+    facts.static_linear = scene.static_linear;
     const auto start = std::chrono::steady_clock::now();
     try {
-        facts.relaxation = run.relax(relaxation);
+        facts.relaxation = run.relax(relaxation, scene.static_linear);
         if (!facts.relaxation->converged)
             facts.failure = "static solve did not converge in " +
                             std::to_string(facts.relaxation->steps) + " iterations (residual " +

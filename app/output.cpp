@@ -67,6 +67,7 @@ std::string summary_json(const RunSummary& s) {
         json.key("resets").value(r->resets);
         json.key("residual").value(r->residual);
         json.key("tolerance").value(r->tolerance);
+        json.key("linear").value(r->linear);
         json.end_object();
     }
     json.key("probes").begin_object();

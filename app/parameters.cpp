@@ -90,6 +90,15 @@ const KeySpec scene_keys[] = {
      .description = "The loads are applied in this many equal increments, each relaxed to the "
                     "tolerance before the next: large deflections (finite rotations) follow "
                     "the equilibrium path instead of jumping to the full load."},
+    {.path = "static.linear",
+     .kind = ValueKind::boolean,
+     .presence = Presence::defaulted,
+     .default_value = "false",
+     .rule = "only with scene.static = true",
+     .description = "`true`: the linear (small-displacement) response, which linear shell "
+                    "references quote: two relaxations at +5 % and -5 % of the loads combined "
+                    "by central difference. `false`: the geometrically nonlinear equilibrium "
+                    "under the full loads."},
     {.path = "shell.geometry",
      .kind = ValueKind::choice,
      .presence = Presence::defaulted,

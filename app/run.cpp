@@ -100,12 +100,13 @@ double Run::energy_error(const Energies& e) const {
     return scale == 0.0 ? 0.0 : std::abs(e.balance() - initial_balance_) / scale;
 }
 
-RelaxationResult Run::relax(const RelaxationSettings& settings) {
+RelaxationResult Run::relax(const RelaxationSettings& settings, bool linear) {
     if (!initial_state_checked_) {
         initial_state_checked_ = true;
         check();
     }
-    const RelaxationResult result = relax_to_static(model_, state_, settings);
+    const RelaxationResult result = linear ? linear_static_response(model_, state_, settings)
+                                           : relax_to_static(model_, state_, settings);
     record_step();
     record_sample();
     const Health health = check_health(model_, state_);

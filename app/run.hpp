@@ -45,7 +45,7 @@ class Run {
     void check();
     // Static equilibrium by dynamic relaxation from the current state (its time advances
     // through the loads' ramps); records the final state and checks its health.
-    RelaxationResult relax(const RelaxationSettings& settings);
+    RelaxationResult relax(const RelaxationSettings& settings, bool linear = false);
 
     // Drift of the energy balance (kinetic + strain + contact - external work + dissipated)
     // since t = 0, relative to the largest of the initial total energy and the magnitudes of

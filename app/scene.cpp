@@ -546,9 +546,10 @@ class SceneReader {
             scene.static_max_iterations = keys_.integer("static.max_iterations");
             scene.static_load_steps = static_cast<int>(std::min<long long>(
                 keys_.integer("static.load_steps"), std::numeric_limits<int>::max()));
+            scene.static_linear = keys_.boolean("static.linear");
         } else {
-            for (const char* key :
-                 {"static.tolerance", "static.max_iterations", "static.load_steps"})
+            for (const char* key : {"static.tolerance", "static.max_iterations",
+                                    "static.load_steps", "static.linear"})
                 if (keys_.has(key))
                     keys_.fail(key, "is used only by a static solve", "with scene.static = true");
             scene.duration = keys_.number("scene.duration");

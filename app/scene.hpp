@@ -112,6 +112,7 @@ struct Scene {
     double static_tolerance = 1e-6;      // relative residual
     long long static_max_iterations = 0; // steps
     int static_load_steps = 1;           // equal load increments
+    bool static_linear = false;          // the linear response instead of the nonlinear one
 
     ShellSpec shell;
     double size[2] = {0, 0}; // rectangle side lengths (m)

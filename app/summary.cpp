@@ -49,7 +49,7 @@ RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& fac
     if (facts.relaxation)
         summary.static_solve = StaticSummary{facts.relaxation->converged, facts.relaxation->steps,
                                              facts.relaxation->resets, facts.relaxation->residual,
-                                             facts.static_tolerance};
+                                             facts.static_tolerance, facts.static_linear};
     for (std::size_t p = 0; p < run.probes().size(); ++p) {
         const Probe& probe = run.probes()[p];
         const ProbeHistory& history = run.probe_history(p);
@@ -85,7 +85,8 @@ std::string summary_text(const RunSummary& s) {
             format_number(s.time_reached) +
             (s.static_solve ? " s\n" : " of " + format_number(s.duration) + " s\n");
     if (const auto& r = s.static_solve)
-        text += std::string("  static solve ") + (r->converged ? "converged" : "did not converge") +
+        text += std::string("  static solve") + (r->linear ? " (linear response) " : " ") +
+                (r->converged ? "converged" : "did not converge") +
                 " in " + std::to_string(r->iterations) + " iterations (" +
                 std::to_string(r->resets) + " resets), residual " +
                 format_number(r->residual, "%.3g") + " (tolerance " +

@@ -26,6 +26,7 @@ struct StaticSummary {
     bool converged = false;
     long long iterations = 0, resets = 0;
     double residual = 0.0, tolerance = 0.0;
+    bool linear = false; // the linear response (static.linear) rather than the nonlinear one
 };
 
 struct RunSummary {
@@ -62,6 +63,7 @@ struct RunFacts {
     std::string failure;                        // empty when the run finished
     std::optional<RelaxationResult> relaxation; // a static solve
     double static_tolerance = 0.0;
+    bool static_linear = false;
 };
 
 RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& facts);

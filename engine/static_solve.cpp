@@ -371,7 +371,8 @@ RelaxationResult relax_to_static(const Model& model, State& state,
     relaxation.update_masses();
     relaxation.save();
     for (int increment = 1; increment <= settings.load_steps; ++increment) {
-        const double load_factor = static_cast<double>(increment) / settings.load_steps;
+        const double load_factor =
+            settings.load_scale * static_cast<double>(increment) / settings.load_steps;
         relaxation.compute_forces(load_factor);
         result.residual = relaxation.residual();
         bool converged = result.residual < settings.tolerance;
@@ -423,6 +424,50 @@ RelaxationResult relax_to_static(const Model& model, State& state,
     }
     relaxation.zero_velocities();
     state.step += result.steps;
+    return result;
+}
+
+RelaxationResult linear_static_response(const Model& model, State& state,
+                                        const RelaxationSettings& settings, double fraction) {
+    if (!(fraction > 0.0 && fraction <= 1.0))
+        throw std::invalid_argument("linear static response: fraction must lie in (0, 1]");
+    State plus = state, minus = state;
+    RelaxationSettings scaled = settings;
+    scaled.load_scale = settings.load_scale * fraction;
+    const RelaxationResult up = relax_to_static(model, plus, scaled);
+    scaled.load_scale = -scaled.load_scale;
+    scaled.max_steps = std::max<long long>(1, settings.max_steps - up.steps);
+    const RelaxationResult down = relax_to_static(model, minus, scaled);
+
+    const double inverse = 1.0 / (2.0 * fraction);
+    for (std::size_t k = 0; k < state.position.size(); ++k)
+        state.position[k] += inverse * (plus.position[k] - minus.position[k]);
+    if (model.rotations == Rotations::small) {
+        for (std::size_t k = 0; k < state.theta.size(); ++k)
+            state.theta[k] += inverse * (plus.theta[k] - minus.theta[k]);
+    } else {
+        for (int i = 0; i < model.masters; ++i) {
+            double* d = &state.director[3 * i];
+            for (int k = 0; k < 3; ++k)
+                d[k] += inverse * (plus.director[3 * i + k] - minus.director[3 * i + k]);
+            const double length = vec3::norm(d);
+            for (int k = 0; k < 3; ++k)
+                d[k] /= length;
+        }
+    }
+    state.time = plus.time;
+    state.step = plus.step + minus.step - state.step; // the iterations of both solves
+    std::fill(state.velocity.begin(), state.velocity.end(), 0.0);
+    std::fill(state.angular_velocity.begin(), state.angular_velocity.end(), 0.0);
+    std::fill(state.theta_rate.begin(), state.theta_rate.end(), 0.0);
+    finish_state_edit(model, state);
+
+    RelaxationResult result;
+    result.converged = up.converged && down.converged;
+    result.steps = up.steps + down.steps;
+    result.resets = up.resets + down.resets;
+    result.mass_increases = up.mass_increases + down.mass_increases;
+    result.residual = std::max(up.residual, down.residual);
     return result;
 }
 

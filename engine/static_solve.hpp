@@ -17,6 +17,8 @@ struct RelaxationSettings {
     // Geometrically nonlinear problems: the loads are applied in this many equal increments,
     // each relaxed to the tolerance before the next (the last one is the full load).
     int load_steps = 1;
+    // The loads act at this multiple of their value (a negative one reverses them).
+    double load_scale = 1.0;
 };
 
 struct RelaxationResult {
@@ -38,5 +40,17 @@ double static_residual(const Model& model, const State& state);
 // Throws std::invalid_argument for a non-positive tolerance, step budget or load step count.
 RelaxationResult relax_to_static(const Model& model, State& state,
                                  const RelaxationSettings& settings);
+
+// The linear (small-displacement) response u = K0^-1 f, the quantity linear shell references
+// quote: the energy is geometrically exact, so a plain static solve gives the nonlinear answer,
+// which for a shell that deflects by its thickness differs by many per cent (the Scordelis-Lo
+// roof at its full load: 15 % stiffer). Two relaxations at +fraction and -fraction of the loads
+// combined by central difference, (u+ - u-) / (2 fraction), cancel the quadratic term; the
+// state is set to X + u, with the director increments combined the same way. The result adds
+// up both solves (converged only if both are; residual the larger).
+// Throws std::invalid_argument as relax_to_static does, or for a fraction outside (0, 1].
+RelaxationResult linear_static_response(const Model& model, State& state,
+                                        const RelaxationSettings& settings,
+                                        double fraction = 0.05);
 
 } // namespace hmps

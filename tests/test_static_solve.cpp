@@ -147,3 +147,36 @@ TEST_CASE("the static solve rejects a bad tolerance, step budget or load step co
     CHECK(rest.steps == 0);
     CHECK(rest.residual == 0.0);
 }
+
+TEST_CASE("the linear response of a strip under a large end shear is beam theory",
+          "[static][linear]") {
+    // Sze, Liu & Lo's strip (L 10, b 1, t 0.1, E 1.2e6, nu 0) at P = 4: the nonlinear tip
+    // deflection is 6.698, half the linear P L^3 / (3 EI) + P L / (k G A) = 13.337.
+    const ShellGeometry g = make_rectangle({10, 1, 0.5});
+    ModelSettings settings;
+    settings.thickness = 0.1;
+    settings.material = {1.2e6, 0.0, 1.0};
+    settings.rotations = Rotations::finite;
+    settings.support.assign(g.masters(), Support::free);
+    for (int i : select_edge(g, Edge::x_min))
+        settings.support[i] = Support::clamp;
+    LoadSpec shear;
+    shear.kind = LoadKind::line;
+    shear.vector[2] = 4.0; // N/m over b = 1
+    shear.masters = select_edge(g, Edge::x_max);
+    settings.loads = {shear};
+    const Model model = build_model(g, settings);
+    State state = make_rest_state(model);
+    const RelaxationResult result = linear_static_response(model, state, RelaxationSettings{});
+    REQUIRE(result.converged);
+    const double point[3] = {10, 0.5, 0};
+    const int tip = nearest_master(model, point);
+    const double EI = 1.2e6 * 0.1 * 0.1 * 0.1 / 12, kGA = 5.0 / 6.0 * 0.6e6 * 0.1;
+    const double linear = 4.0 * 1000 / (3 * EI) + 4.0 * 10 / kGA;
+    CHECK(state.position[3 * tip + 2] == Approx(linear).epsilon(0.01));
+    CHECK(std::fabs(state.position[3 * tip] - 10.0) < 1e-3 * linear); // no shortening
+    for (double v : state.velocity)
+        CHECK(v == 0.0);
+    CHECK_THROWS_AS(linear_static_response(model, state, RelaxationSettings{}, 0.0),
+                    std::invalid_argument);
+}
