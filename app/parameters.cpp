@@ -253,6 +253,13 @@ const KeySpec scene_keys[] = {
      .min = at_least(0),
      .description = "Kelvin-Voigt retardation time: viscous resultants strain_rate x the "
                     "elastic ones of the strain rates (rigid motion is undamped)."},
+    {.path = "damping.start",
+     .unit = "s",
+     .presence = Presence::defaulted,
+     .default_value = "0.0",
+     .min = at_least(0),
+     .description = "Time both damping terms switch on; before it the run is undamped (e.g. a "
+                    "sudden load rings freely first)."},
     {.path = "contact.stiffness",
      .unit = "N/m^3",
      .presence = Presence::derived,
@@ -729,7 +736,7 @@ const KeySpec load_keys[] = {
      .presence = Presence::defaulted,
      .default_value = "{start = 0, duration = 0}",
      .description = "The load factor: 0 before `start`, rising linearly to 1 over `duration` "
-                    "(0 = a sudden load)."},
+                    "(0 = a sudden load), 0 again from `end` on."},
     {.path = "ramp.start",
      .unit = "s",
      .presence = Presence::defaulted,
@@ -742,6 +749,13 @@ const KeySpec load_keys[] = {
      .default_value = "0.0",
      .min = at_least(0),
      .description = "Time the ramp takes to reach 1."},
+    {.path = "ramp.end",
+     .unit = "s",
+     .presence = Presence::derived,
+     .default_value = "never",
+     .rule = "> ramp.start + ramp.duration",
+     .description = "Time the load is switched off (factor 0 from then on): with duration 0 a "
+                    "rectangular pulse of impulse force x (end - start)."},
 };
 
 const KeySpec obstacle_keys[] = {

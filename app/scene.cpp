@@ -836,6 +836,16 @@ class SceneReader {
                                load.type == LoadType::moment)
                                load.selection = read_selection(scene, entry, table, label, type);
                            load.ramp = read_ramp(entry, type);
+                           if (entry.has("ramp.end")) {
+                               load.ramp.end = entry.number("ramp.end", type);
+                               if (!(load.ramp.end > load.ramp.start + load.ramp.duration))
+                                   entry.fail("ramp.end",
+                                              "must come after the ramp is complete (" +
+                                                  format_number(load.ramp.start +
+                                                                load.ramp.duration) +
+                                                  " s)",
+                                              "ramp.end > ramp.start + ramp.duration");
+                           }
                            scene.loads.push_back(load);
                        });
     }
@@ -880,6 +890,7 @@ class SceneReader {
     void read_damping_and_contact(Scene& scene) {
         scene.damping.mass = keys_.number("damping.mass");
         scene.damping.strain_rate = keys_.number("damping.strain_rate");
+        scene.damping.start = keys_.number("damping.start");
         read_obstacles(scene);
         scene.self_contact.enabled = keys_.boolean("self_contact.enabled");
         if (scene.self_contact.enabled) {

@@ -14,6 +14,8 @@ void check_damping(const DampingSettings& damping) {
         throw std::invalid_argument("damping.mass must be a finite value >= 0 (1/s)");
     if (!(damping.strain_rate >= 0.0 && std::isfinite(damping.strain_rate)))
         throw std::invalid_argument("damping.strain_rate must be a finite value >= 0 (s)");
+    if (!(damping.start >= 0.0 && std::isfinite(damping.start)))
+        throw std::invalid_argument("damping.start must be a finite time >= 0 (s)");
 }
 
 void damp_velocities(const Model& model, State& state, double dt) {

@@ -14,10 +14,13 @@ struct DampingSettings {
     // s: Kelvin-Voigt retardation time; viscous resultants strain_rate * C * d(strain)/dt are
     // added to the elastic ones (membrane, shear and bending), so rigid motion is undamped.
     double strain_rate = 0.0;
+    // s: both terms act from this time on (steps beginning at or after it); before it the run
+    // is the undamped one, bit for bit, e.g. a sudden load rings freely first.
+    double start = 0.0;
     bool any() const { return mass > 0.0 || strain_rate > 0.0; }
 };
 
-// Throws std::invalid_argument unless both coefficients are finite and >= 0.
+// Throws std::invalid_argument unless both coefficients and the start are finite and >= 0.
 void check_damping(const DampingSettings& damping);
 
 // Mass damping over dt as the exact decay v *= exp(-mass dt) of the free velocities and

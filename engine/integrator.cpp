@@ -30,8 +30,10 @@ void step(const Model& model, State& state, double dt) {
     const double half = 0.5 * dt;
     const bool small = model.rotations == Rotations::small;
     const bool bare = model.bare_kernel();
-    const bool mass_damping = model.damping.mass > 0.0;
-    const bool viscous = model.damping.strain_rate > 0.0;
+    // Damping is on or off for a whole step, so its decays still wrap the step symmetrically.
+    const bool damped = state.time >= model.damping.start;
+    const bool mass_damping = damped && model.damping.mass > 0.0;
+    const bool viscous = damped && model.damping.strain_rate > 0.0;
     const bool prescribed = !model.prescribed.empty();
     // Half of the friction after each half kick: a sticking master then drifts with zero
     // velocity instead of creeping by dt/2 of the tangential force each step.

@@ -125,6 +125,8 @@ Load make_load(const Model& model, const LoadSpec& spec) {
     load.ramp = spec.ramp;
     if (!(spec.ramp.start >= 0.0) || !(spec.ramp.duration >= 0.0))
         throw std::invalid_argument("load ramp: start and duration must be >= 0");
+    if (!(spec.ramp.end > spec.ramp.start + spec.ramp.duration))
+        throw std::invalid_argument("load ramp: end must come after start + duration");
     for (int i : spec.masters)
         if (i < 0 || i >= model.masters)
             throw std::invalid_argument("load: master index out of range");

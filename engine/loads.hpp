@@ -2,6 +2,7 @@
 // the step runs the bare kernel.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 namespace hmps {
@@ -9,11 +10,15 @@ namespace hmps {
 struct Model;
 struct State;
 
-// Load factor 0 before start, rising linearly to 1 over duration (0 = a step), then 1.
+// Load factor 0 before start, rising linearly to 1 over duration (0 = a step), then 1 until
+// end, 0 from end on (a pulse). The kicks sample the force at the step times, so a switch
+// inside a step acts as if at the step's midpoint: a pulse whose start (or t = 0) and end fall
+// half-way through steps delivers exactly F (end - start), any other within F dt.
 struct Ramp {
-    double start = 0.0, duration = 0.0; // s
+    double start = 0.0, duration = 0.0;                   // s
+    double end = std::numeric_limits<double>::infinity(); // s; infinity: never switched off
     double factor(double time) const {
-        if (time < start) return 0.0;
+        if (time < start || time >= end) return 0.0;
         if (duration <= 0.0 || time >= start + duration) return 1.0;
         return (time - start) / duration;
     }

@@ -235,6 +235,38 @@ TEST_CASE("damped runs are bit-identical on 1 and 2 threads", "[damping][determi
     CHECK(one.dissipated == two.dissipated);
 }
 
+TEST_CASE("damping from damping.start on: undamped bit for bit before, decaying after",
+          "[damping]") {
+    const double start = 1.0;
+    const Model undamped = strip({});
+    const Model damped = strip({0.2, 0.005, start});
+    REQUIRE(undamped.bare_kernel());
+    const double dt = 0.2 * stable_time_step(damped); // small enough for a 2e-3 balance
+    State a = make_rest_state(undamped), b = make_rest_state(damped);
+    set_cantilever_mode(undamped, a, 0.0, 1.0, 1e-3);
+    set_cantilever_mode(damped, b, 0.0, 1.0, 1e-3);
+    while (b.time + dt < start) {
+        step(undamped, a, dt);
+        step(damped, b, dt);
+    }
+    CHECK(std::memcmp(a.position.data(), b.position.data(), a.position.size() * sizeof(double)) ==
+          0);
+    CHECK(std::memcmp(a.velocity.data(), b.velocity.data(), a.velocity.size() * sizeof(double)) ==
+          0);
+    CHECK(std::memcmp(a.director.data(), b.director.data(), a.director.size() * sizeof(double)) ==
+          0);
+    CHECK(b.dissipated == 0.0);
+    const double initial = energies(undamped, a).total();
+    while (b.time < start + strip_period) {
+        step(undamped, a, dt);
+        step(damped, b, dt);
+    }
+    const Energies e = energies(damped, b);
+    CHECK(energies(undamped, a).total() == Approx(initial).epsilon(1e-3));
+    CHECK(e.total() < 0.6 * initial); // mass damping alone: exp(-0.2 x 3.93) = 0.46
+    CHECK(e.total() + b.dissipated == Approx(initial).epsilon(2e-3));
+}
+
 TEST_CASE("strain-rate damping lowers the stable step, and runs are stable below it", "[damping]") {
     const Model undamped = strip({0.0, 0.0});
     const Model damped = strip({0.0, 0.005});
@@ -273,4 +305,6 @@ TEST_CASE("damping is off by default, keeps the bare kernel, and rejects bad val
     CHECK_THAT(message({NAN, 0.0}), Catch::Contains("damping.mass"));
     CHECK_THAT(message({0.0, -1.0}), Catch::Contains("damping.strain_rate"));
     CHECK_THAT(message({0.0, INFINITY}), Catch::Contains("damping.strain_rate"));
+    CHECK_THAT(message({0.1, 0.0, -1.0}), Catch::Contains("damping.start"));
+    CHECK_THAT(message({0.1, 0.0, INFINITY}), Catch::Contains("damping.start"));
 }

@@ -50,6 +50,43 @@ TEST_CASE("a ramp rises linearly from its start over its duration", "[loads]") {
     CHECK(Ramp{0.0, 0.0}.factor(0.0) == 1.0);
 }
 
+TEST_CASE("a ramp with an end switches the load off from then on", "[loads]") {
+    const Ramp pulse{0.0, 0.0, 0.5};
+    CHECK(pulse.factor(0.0) == 1.0);
+    CHECK(pulse.factor(0.4999) == 1.0);
+    CHECK(pulse.factor(0.5) == 0.0);
+    CHECK(pulse.factor(7.0) == 0.0);
+    CHECK(Ramp{1.0, 2.0, 4.0}.factor(3.5) == 1.0);
+    CHECK(Ramp{}.factor(1e300) == 1.0); // no end by default
+}
+
+TEST_CASE("a force pulse gives a free plate the momentum F (end - start)", "[loads]") {
+    const Model probe_model = loaded_plate({});
+    const double dt = 0.5 * stable_time_step(probe_model);
+    const double force[3] = {3.0, -1.0, 2.0};
+    const auto momentum_after = [&](Ramp ramp) {
+        LoadSpec strike = spec(LoadKind::point, force[0], force[1], force[2]);
+        strike.masters = {7};
+        strike.ramp = ramp;
+        const Model model = loaded_plate({strike});
+        State state = make_rest_state(model);
+        for (int n = 0; n < 80; ++n)
+            step(model, state, dt);
+        Eigen::Vector3d momentum = Eigen::Vector3d::Zero();
+        for (int i = 0; i < model.masters; ++i)
+            momentum += model.mass[i] * Eigen::Vector3d(&state.velocity[3 * i]);
+        return momentum;
+    };
+    const Eigen::Vector3d f(force);
+    // Start and end half-way through steps: the kicks' trapezoidal sum is the exact impulse.
+    const Ramp exact{2.5 * dt, 0.0, 40.5 * dt};
+    CHECK((momentum_after(exact) - f * 38.0 * dt).norm() < 1e-12 * f.norm() * 38.0 * dt);
+    // Elsewhere within one step of force.
+    const Ramp inexact{0.0, 0.0, 30.2 * dt};
+    CHECK((momentum_after(inexact) - f * 30.2 * dt).norm() <= f.norm() * dt);
+    CHECK((momentum_after(inexact) - f * 30.2 * dt).norm() > 1e-3 * f.norm() * dt);
+}
+
 TEST_CASE("load resultants equal the applied totals", "[loads]") {
     const ShellGeometry g = make_rectangle({1.0, 1.0, 0.125});
     LoadSpec surface = spec(LoadKind::surface, 0, 0, -90.0);
@@ -155,6 +192,8 @@ TEST_CASE("invalid loads are rejected", "[loads]") {
     LoadSpec ramped = spec(LoadKind::gravity, 0, 0, 1);
     ramped.ramp = {-1.0, 0.0};
     CHECK_THROWS_AS(loaded_plate({ramped}), std::invalid_argument);
+    ramped.ramp = {1.0, 0.5, 1.5}; // ends as it completes
+    CHECK_THROWS_WITH(loaded_plate({ramped}), Catch::Contains("end"));
 }
 
 namespace {

@@ -9,6 +9,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include <numbers>
 
 using namespace hmps;
@@ -734,6 +736,18 @@ TEST_CASE("new keys out of range or inconsistent are rejected", "[scene][errors]
                         {"load[0].ramp.duration=-1"});
         CHECK_THAT(attempt.message, Contains("--set load[0].ramp.duration") && Contains(">= 0"));
     }
+    SECTION("a load ramp ending before it is complete") {
+        const std::string text =
+            cantilever + "[[load]]\ntype = \"gravity\"\nacceleration = [0, 0, -1]\n"
+                         "ramp = { start = 0.5, duration = 0.25, end = 0.75 }\n";
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "0.75 }", "load[0].ramp.end");
+        CHECK_THAT(attempt.message, Contains("0.75 s") && Contains("ramp.start + ramp.duration"));
+    }
+    SECTION("a negative damping start") {
+        const Attempt attempt = input_error(cantilever, {"damping.start=-1"});
+        CHECK_THAT(attempt.message, Contains("damping.start") && Contains(">= 0"));
+    }
     SECTION("negative damping") {
         const Attempt attempt = input_error(cantilever, {"damping.mass=-1"});
         CHECK_THAT(attempt.message, Contains("damping.mass") && Contains(">= 0"));
@@ -832,12 +846,16 @@ TEST_CASE("overrides from --set reach the new keys, array entries included", "[s
         cantilever + "\n[[load]]\ntype = \"line\"\nedge = \"x+\"\nforce = [0, 0, -1]\n";
     const Scene scene = loaded(text, {"load[0].ramp.duration=1", "load[0].force=[0, 0, -2]",
                                       "load[1].type=gravity", "load[1].acceleration=[0, 0, -9.81]",
-                                      "damping.mass=0.1", "shell.translate=[0, 0, 1]"});
+                                      "damping.mass=0.1", "shell.translate=[0, 0, 1]",
+                                      "load[0].ramp.end=2.5", "damping.start=0.5"});
     REQUIRE(scene.loads.size() == 2);
     CHECK(scene.loads[0].ramp.duration == 1.0);
     CHECK(scene.loads[0].vector[2] == -2.0);
     CHECK(scene.loads[1].type == LoadType::gravity);
     CHECK(scene.damping.mass == 0.1);
+    CHECK(scene.damping.start == 0.5);
+    CHECK(scene.loads[0].ramp.end == 2.5);
+    CHECK(std::isinf(scene.loads[1].ramp.end)); // never, by default
     CHECK(scene.shell.translate[2] == 1.0);
     CHECK_THAT(input_error(text, {"load[0].forse=[0, 0, 1]"}).message,
                Contains("did you mean load[0].force"));
