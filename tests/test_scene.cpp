@@ -737,9 +737,9 @@ TEST_CASE("new keys out of range or inconsistent are rejected", "[scene][errors]
         CHECK_THAT(attempt.message, Contains("--set load[0].ramp.duration") && Contains(">= 0"));
     }
     SECTION("a load ramp ending before it is complete") {
-        const std::string text =
-            cantilever + "[[load]]\ntype = \"gravity\"\nacceleration = [0, 0, -1]\n"
-                         "ramp = { start = 0.5, duration = 0.25, end = 0.75 }\n";
+        const std::string text = cantilever +
+                                 "[[load]]\ntype = \"gravity\"\nacceleration = [0, 0, -1]\n"
+                                 "ramp = { start = 0.5, duration = 0.25, end = 0.75 }\n";
         const Attempt attempt = input_error(text);
         check_located(attempt, text, "0.75 }", "load[0].ramp.end");
         CHECK_THAT(attempt.message, Contains("0.75 s") && Contains("ramp.start + ramp.duration"));
@@ -844,10 +844,10 @@ TEST_CASE("errors only the built geometry reveals name the entry or the file", "
 TEST_CASE("overrides from --set reach the new keys, array entries included", "[scene][overrides]") {
     const std::string text =
         cantilever + "\n[[load]]\ntype = \"line\"\nedge = \"x+\"\nforce = [0, 0, -1]\n";
-    const Scene scene = loaded(text, {"load[0].ramp.duration=1", "load[0].force=[0, 0, -2]",
-                                      "load[1].type=gravity", "load[1].acceleration=[0, 0, -9.81]",
-                                      "damping.mass=0.1", "shell.translate=[0, 0, 1]",
-                                      "load[0].ramp.end=2.5", "damping.start=0.5"});
+    const Scene scene =
+        loaded(text, {"load[0].ramp.duration=1", "load[0].force=[0, 0, -2]", "load[1].type=gravity",
+                      "load[1].acceleration=[0, 0, -9.81]", "damping.mass=0.1",
+                      "shell.translate=[0, 0, 1]", "load[0].ramp.end=2.5", "damping.start=0.5"});
     REQUIRE(scene.loads.size() == 2);
     CHECK(scene.loads[0].ramp.duration == 1.0);
     CHECK(scene.loads[0].vector[2] == -2.0);
