@@ -12,9 +12,15 @@
 
 #include <Eigen/Dense>
 
+#include <cstring>
 #include <vector>
 
 namespace hmps::test {
+
+// Bit-for-bit equality of two arrays of doubles (determinism checks: threads, bare paths).
+inline bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
 
 struct PlateSpec {
     double size_x = 1.0, size_y = 1.0, spacing = 0.125;

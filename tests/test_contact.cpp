@@ -331,10 +331,8 @@ TEST_CASE("a plate away from its obstacles steps bit-identically to one without"
         step(bare, a, dt);
         step(with, b, dt);
     }
-    CHECK(std::memcmp(a.position.data(), b.position.data(), a.position.size() * sizeof(double)) ==
-          0);
-    CHECK(std::memcmp(a.velocity.data(), b.velocity.data(), a.velocity.size() * sizeof(double)) ==
-          0);
+    CHECK(same_bits(a.position, b.position));
+    CHECK(same_bits(a.velocity, b.velocity));
     CHECK(energies(with, b).contact == 0.0);
     CHECK(b.dissipated == 0.0);
 }
@@ -402,10 +400,8 @@ TEST_CASE("contact with friction is bit-identical on 1 and 2 threads", "[contact
     const State one = run_on(1), two = run_on(2);
     omp_set_num_threads(previous);
     REQUIRE(one.dissipated > 0.0);
-    CHECK(std::memcmp(one.position.data(), two.position.data(),
-                      one.position.size() * sizeof(double)) == 0);
-    CHECK(std::memcmp(one.velocity.data(), two.velocity.data(),
-                      one.velocity.size() * sizeof(double)) == 0);
+    CHECK(same_bits(one.position, two.position));
+    CHECK(same_bits(one.velocity, two.velocity));
     CHECK(one.dissipated == two.dissipated);
     CHECK(energies(model, one).contact == energies(model, two).contact);
 }

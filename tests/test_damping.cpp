@@ -228,10 +228,8 @@ TEST_CASE("damped runs are bit-identical on 1 and 2 threads", "[damping][determi
     };
     const State one = run(1), two = run(2);
     omp_set_num_threads(omp_get_num_procs());
-    CHECK(std::memcmp(one.position.data(), two.position.data(),
-                      one.position.size() * sizeof(double)) == 0);
-    CHECK(std::memcmp(one.velocity.data(), two.velocity.data(),
-                      one.velocity.size() * sizeof(double)) == 0);
+    CHECK(same_bits(one.position, two.position));
+    CHECK(same_bits(one.velocity, two.velocity));
     CHECK(one.dissipated == two.dissipated);
 }
 
@@ -249,12 +247,9 @@ TEST_CASE("damping from damping.start on: undamped bit for bit before, decaying 
         step(undamped, a, dt);
         step(damped, b, dt);
     }
-    CHECK(std::memcmp(a.position.data(), b.position.data(), a.position.size() * sizeof(double)) ==
-          0);
-    CHECK(std::memcmp(a.velocity.data(), b.velocity.data(), a.velocity.size() * sizeof(double)) ==
-          0);
-    CHECK(std::memcmp(a.director.data(), b.director.data(), a.director.size() * sizeof(double)) ==
-          0);
+    CHECK(same_bits(a.position, b.position));
+    CHECK(same_bits(a.velocity, b.velocity));
+    CHECK(same_bits(a.director, b.director));
     CHECK(b.dissipated == 0.0);
     const double initial = energies(undamped, a).total();
     while (b.time < start + strip_period) {

@@ -174,10 +174,8 @@ TEST_CASE("a model with a zero load steps bit-identically to the bare kernel", "
         step(bare, a, dt);
         step(zero, b, dt);
     }
-    CHECK(std::memcmp(a.position.data(), b.position.data(), a.position.size() * sizeof(double)) ==
-          0);
-    CHECK(std::memcmp(a.velocity.data(), b.velocity.data(), a.velocity.size() * sizeof(double)) ==
-          0);
+    CHECK(same_bits(a.position, b.position));
+    CHECK(same_bits(a.velocity, b.velocity));
     CHECK(b.external_work == 0.0);
 }
 

@@ -151,10 +151,8 @@ TEST_CASE("prescribed runs are bit-identical on 1 and 2 threads", "[prescribed][
     };
     const State one = run(1), two = run(2);
     omp_set_num_threads(omp_get_num_procs());
-    CHECK(std::memcmp(one.position.data(), two.position.data(),
-                      one.position.size() * sizeof(double)) == 0);
-    CHECK(std::memcmp(one.velocity.data(), two.velocity.data(),
-                      one.velocity.size() * sizeof(double)) == 0);
+    CHECK(same_bits(one.position, two.position));
+    CHECK(same_bits(one.velocity, two.velocity));
     CHECK(one.external_work == two.external_work);
 }
 

@@ -284,10 +284,8 @@ TEST_CASE("self-contact leaves a plate that never folds bit-identical to one wit
         step(bare, a, dt);
         step(with, b, dt);
     }
-    CHECK(std::memcmp(a.position.data(), b.position.data(), a.position.size() * sizeof(double)) ==
-          0);
-    CHECK(std::memcmp(a.velocity.data(), b.velocity.data(), a.velocity.size() * sizeof(double)) ==
-          0);
+    CHECK(same_bits(a.position, b.position));
+    CHECK(same_bits(a.velocity, b.velocity));
     CHECK(energies(with, b).contact == 0.0);
 }
 
@@ -306,10 +304,8 @@ TEST_CASE("self-contact is bit-identical on 1 and 2 threads", "[self_contact][th
     const int previous = omp_get_max_threads();
     const State one = run_on(1), two = run_on(2);
     omp_set_num_threads(previous);
-    CHECK(std::memcmp(one.position.data(), two.position.data(),
-                      one.position.size() * sizeof(double)) == 0);
-    CHECK(std::memcmp(one.velocity.data(), two.velocity.data(),
-                      one.velocity.size() * sizeof(double)) == 0);
+    CHECK(same_bits(one.position, two.position));
+    CHECK(same_bits(one.velocity, two.velocity));
     CHECK(one.hash_master == two.hash_master);
     CHECK(energies(model, one).contact == energies(model, two).contact);
 }
