@@ -42,6 +42,31 @@ class ScratchDirectory {
     std::filesystem::path path_;
 };
 
+// A small thick cantilever (nu = 0, a beam) under a tip line load, solved statically.
+inline const std::string static_beam_scene = R"(
+[scene]
+name = "beam"
+static = true
+[shell]
+size = [2.0, 0.4]
+spacing = 0.2
+thickness = 0.4
+[material]
+young = 1.0e7
+poisson = 0.0
+density = 1000.0
+[[constraint]]
+type = "clamp"
+edge = "x-"
+[[load]]
+type = "line"
+edge = "x+"
+force = [0.0, 0.0, -25.0]
+[[probe]]
+name = "tip"
+at = [2.0, 0.2]
+)";
+
 inline void write_text(const std::string& path, const std::string& text) {
     std::ofstream out(path, std::ios::binary);
     out << text;

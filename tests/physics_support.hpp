@@ -22,6 +22,25 @@ inline bool same_bits(const std::vector<double>& a, const std::vector<double>& b
     return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
+// Sze, Liu & Lo's cantilever strip (L 10, b 1, t 0.1, E 1.2e6, nu 0, finite rotations),
+// clamped at x = 0, under a vertical line load of total P = 4 on the free edge.
+inline Model sze_strip_model(double spacing) {
+    const ShellGeometry g = make_rectangle({10, 1, spacing});
+    ModelSettings settings;
+    settings.thickness = 0.1;
+    settings.material = {1.2e6, 0.0, 1.0};
+    settings.rotations = Rotations::finite;
+    settings.support.assign(g.masters(), Support::free);
+    for (int i : select_edge(g, Edge::x_min))
+        settings.support[i] = Support::clamp;
+    LoadSpec shear;
+    shear.kind = LoadKind::line;
+    shear.vector[2] = 4.0; // N/m over the 1 m edge
+    shear.masters = select_edge(g, Edge::x_max);
+    settings.loads = {shear};
+    return build_model(g, settings);
+}
+
 struct PlateSpec {
     double size_x = 1.0, size_y = 1.0, spacing = 0.125;
     double thickness = 0.05;

@@ -238,31 +238,6 @@ TEST_CASE("a failed write leaves the earlier summary.json intact", "[cli][run]")
 
 namespace {
 
-// A small thick cantilever (nu = 0, a beam) under a tip line load, solved statically.
-const std::string static_beam = R"(
-[scene]
-name = "beam"
-static = true
-[shell]
-size = [2.0, 0.4]
-spacing = 0.2
-thickness = 0.4
-[material]
-young = 1.0e7
-poisson = 0.0
-density = 1000.0
-[[constraint]]
-type = "clamp"
-edge = "x-"
-[[load]]
-type = "line"
-edge = "x+"
-force = [0.0, 0.0, -25.0]
-[[probe]]
-name = "tip"
-at = [2.0, 0.2]
-)";
-
 const std::string gravity_plate = R"(
 [scene]
 name = "gravity_plate"
@@ -290,7 +265,7 @@ at = [2.0, 0.5]
 
 TEST_CASE("hmps run solves a static scene and reports it", "[cli][run][static]") {
     ScratchDirectory directory;
-    write_text(directory.file("beam.toml"), static_beam);
+    write_text(directory.file("beam.toml"), static_beam_scene);
     const std::string out = directory.file("out");
     const CommandResult result = run_hmps(
         {"run", directory.file("beam.toml"), "--out", out, "--set", "load[0].ramp.duration=0.05"});
@@ -319,7 +294,7 @@ TEST_CASE("hmps run solves a static scene and reports it", "[cli][run][static]")
 TEST_CASE("a static solve that does not converge exits 3 naming the keys to change",
           "[cli][run][static]") {
     ScratchDirectory directory;
-    write_text(directory.file("beam.toml"), static_beam);
+    write_text(directory.file("beam.toml"), static_beam_scene);
     const CommandResult result =
         run_hmps({"run", directory.file("beam.toml"), "--out", directory.file("out"), "--set",
                   "static.max_iterations=10", "--quiet"});
@@ -334,7 +309,7 @@ TEST_CASE("a static solve that does not converge exits 3 naming the keys to chan
 
 TEST_CASE("a static scene takes no end time and cannot be rendered", "[cli][static][errors]") {
     ScratchDirectory directory;
-    write_text(directory.file("beam.toml"), static_beam);
+    write_text(directory.file("beam.toml"), static_beam_scene);
     const CommandResult until = run_hmps(
         {"run", directory.file("beam.toml"), "--until", "1", "--out", directory.file("o")});
     check_one_line_error(until);

@@ -399,29 +399,8 @@ TEST_CASE("a static solve of a thick cantilever matches Timoshenko beam theory",
     // Clamped at x = 0, a line load q along the free edge: P = q W at the tip of a beam of
     // length L, depth h, width W, nu = 0 (no plate effect): w = P L^3/(3EI) + P L/(k G A).
     const double length = 2.0, width = 0.4, h = 0.4, young = 1e7, q = 25.0;
-    const SceneFiles files(R"(
-[scene]
-static = true
-[shell]
-size = [2.0, 0.4]
-spacing = 0.2
-thickness = 0.4
-[material]
-young = 1.0e7
-poisson = 0.0
-density = 1000.0
-[[constraint]]
-type = "clamp"
-edge = "x-"
-[[load]]
-type = "line"
-edge = "x+"
-force = [0.0, 0.0, -25.0]
-ramp = { duration = 0.1 }
-[[probe]]
-name = "tip"
-at = [2.0, 0.2]
-)");
+    const SceneFiles files(replaced(static_beam_scene, "force = [0.0, 0.0, -25.0]\n",
+                                    "force = [0.0, 0.0, -25.0]\nramp = { duration = 0.1 }\n"));
     const Scene scene = load_scene(files.path);
     Setup setup = build_setup(scene);
     Run run(std::move(setup.model), std::move(setup.state), std::move(setup.probes),

@@ -152,20 +152,7 @@ TEST_CASE("the linear response of a strip under a large end shear is beam theory
           "[static][linear]") {
     // Sze, Liu & Lo's strip (L 10, b 1, t 0.1, E 1.2e6, nu 0) at P = 4: the nonlinear tip
     // deflection is 6.698, half the linear P L^3 / (3 EI) + P L / (k G A) = 13.337.
-    const ShellGeometry g = make_rectangle({10, 1, 0.5});
-    ModelSettings settings;
-    settings.thickness = 0.1;
-    settings.material = {1.2e6, 0.0, 1.0};
-    settings.rotations = Rotations::finite;
-    settings.support.assign(g.masters(), Support::free);
-    for (int i : select_edge(g, Edge::x_min))
-        settings.support[i] = Support::clamp;
-    LoadSpec shear;
-    shear.kind = LoadKind::line;
-    shear.vector[2] = 4.0; // N/m over b = 1
-    shear.masters = select_edge(g, Edge::x_max);
-    settings.loads = {shear};
-    const Model model = build_model(g, settings);
+    const Model model = sze_strip_model(0.5);
     State state = make_rest_state(model);
     const RelaxationResult result = linear_static_response(model, state, RelaxationSettings{});
     REQUIRE(result.converged);

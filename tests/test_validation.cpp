@@ -13,20 +13,7 @@ TEST_CASE("Sze, Liu & Lo cantilever strip under end shear P = 4", "[validation][
     // L 10, b 1, h 0.1, E 1.2e6, nu 0, clamped at x = 0, a vertical line load of total P = 4 on
     // the free edge (it stays vertical). Reference (Sze, Liu & Lo 2004): w = 6.698, -u = 3.286
     // at the tip. Finite rotations, 4 load steps, spacing 0.5: w -0.6 %, u -1.3 %.
-    const ShellGeometry g = make_rectangle({10, 1, 0.5});
-    ModelSettings settings;
-    settings.thickness = 0.1;
-    settings.material = {1.2e6, 0.0, 1.0};
-    settings.rotations = Rotations::finite;
-    settings.support.assign(g.masters(), Support::free);
-    for (int i : select_edge(g, Edge::x_min))
-        settings.support[i] = Support::clamp;
-    LoadSpec shear;
-    shear.kind = LoadKind::line;
-    shear.vector[2] = 4.0; // N/m over the 1 m edge
-    shear.masters = select_edge(g, Edge::x_max);
-    settings.loads = {shear};
-    const Model model = build_model(g, settings);
+    const Model model = sze_strip_model(0.5);
     State state = make_rest_state(model);
     RelaxationSettings relax;
     relax.tolerance = 1e-6;
