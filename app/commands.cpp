@@ -94,6 +94,35 @@ std::string frames_text(const RecordingStatistics& statistics, const std::string
 
 // `hmps run` of a scene with scene.static = true: dynamic relaxation to equilibrium instead of a
 // run in time; outputs as for a run, with the solve's statistics in the summary.
+// Why a static solve stopped short, and what to change.
+std::string static_failure(const StaticResult& result, const Scene& scene) {
+    const bool newton = scene.static_linear || scene.static_method == StaticMethod::newton;
+    const std::string residual = " (residual " + format_number(result.residual, "%.3g") +
+                                 ", tolerance " + format_number(scene.static_tolerance, "%.3g") +
+                                 ")";
+    if (scene.static_linear)
+        return "static solve: the linear system K0 u = f could not be solved to the tolerance" +
+               residual + "; the supports may leave a rigid motion free (add a constraint)";
+    if (result.round_off_floor)
+        return "static solve stopped after " + std::to_string(result.steps) + " Newton iterations" +
+               residual +
+               ": the residual fell far below its start, then stopped at the round-off floor "
+               "of the forces; raise static.tolerance above it, or for a linear-theory "
+               "reference use static.linear = true";
+    if (result.stalled)
+        return "static solve stalled after " + std::to_string(result.steps) +
+               (newton ? " Newton iterations" : " relaxation steps") + residual +
+               (newton ? ": the load increment was halved 12 times; raise static.load_steps "
+                         "(now " +
+                             std::to_string(scene.static_load_steps) +
+                             ") or check for an instability (buckling, a free rigid motion)"
+                       : ": the residual stopped falling; try static.method = \"newton\" "
+                         "or raise static.tolerance");
+    return "static solve did not converge in " + std::to_string(result.steps) +
+           (newton ? " Newton iterations" : " relaxation steps") + residual +
+           "; raise static.max_iterations or static.tolerance";
+}
+
 int execute_static(const CommandOptions& options, const Console& console, const Scene& scene) {
     if (options.until)
         throw InputError("--until: " + scene.file +
@@ -116,25 +145,21 @@ int execute_static(const CommandOptions& options, const Console& console, const 
     Run run(std::move(setup.model), std::move(setup.state), std::move(setup.probes), settings);
     if (vtk) vtk->write(run.state().time, vtk_polydata(run.model(), run.state()));
 
-    RelaxationSettings relaxation;
-    relaxation.tolerance = scene.static_tolerance;
-    relaxation.max_steps = scene.static_max_iterations;
-    relaxation.load_steps = scene.static_load_steps;
+    StaticSettings solve;
+    solve.tolerance = scene.static_tolerance;
+    solve.max_steps = scene.static_max_iterations;
+    solve.load_steps = scene.static_load_steps;
     RunFacts facts;
     facts.lattice = setup.lattice;
     facts.dt_stable = setup.dt_stable;
     facts.threads = omp_get_max_threads();
     facts.static_tolerance = scene.static_tolerance;
     facts.static_linear = scene.static_linear;
+    facts.static_method = scene.static_method;
     const auto start = std::chrono::steady_clock::now();
     try {
-        facts.relaxation = run.relax(relaxation, scene.static_linear);
-        if (!facts.relaxation->converged)
-            facts.failure = "static solve did not converge in " +
-                            std::to_string(facts.relaxation->steps) + " iterations (residual " +
-                            format_number(facts.relaxation->residual, "%.3g") + ", tolerance " +
-                            format_number(scene.static_tolerance, "%.3g") +
-                            "); raise static.max_iterations or static.tolerance";
+        facts.relaxation = run.solve_static(solve, scene.static_method, scene.static_linear);
+        if (!facts.relaxation->converged) facts.failure = static_failure(*facts.relaxation, scene);
     } catch (const NumericalFailure& failure) {
         facts.failure = failure.what();
     }

@@ -62,9 +62,11 @@ std::string summary_json(const RunSummary& s) {
     json.key("dissipated").value(s.dissipated);
     if (const auto& r = s.static_solve) {
         json.key("static").begin_object();
+        json.key("method").value(r->method);
         json.key("converged").value(r->converged);
         json.key("iterations").value(r->iterations);
         json.key("resets").value(r->resets);
+        json.key("load_cuts").value(r->load_cuts);
         json.key("residual").value(r->residual);
         json.key("tolerance").value(r->tolerance);
         json.key("linear").value(r->linear);

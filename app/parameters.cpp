@@ -42,6 +42,7 @@ constexpr std::string_view field_choices[] = {"none",
                                               "von_mises",
                                               "director_angle"};
 constexpr std::string_view projection_choices[] = {"perspective", "orthographic"};
+constexpr std::string_view static_method_choices[] = {"newton", "relaxation"};
 
 const KeySpec scene_keys[] = {
     {.path = "scene.name",
@@ -61,8 +62,19 @@ const KeySpec scene_keys[] = {
      .kind = ValueKind::boolean,
      .presence = Presence::defaulted,
      .default_value = "false",
-     .description = "`true`: `hmps run` solves for static equilibrium by dynamic relaxation "
-                    "(the loads' ramps run to their end first) instead of running in time."},
+     .description = "`true`: `hmps run` solves for static equilibrium (the loads at the end "
+                    "of their ramps) instead of running in time; see static.method."},
+    {.path = "static.method",
+     .kind = ValueKind::choice,
+     .presence = Presence::defaulted,
+     .default_value = "\"newton\"",
+     .choices = static_method_choices,
+     .rule = "only with scene.static = true; `newton` with static.linear = true; "
+             "`relaxation` with self-contact",
+     .description = "`newton`: Newton iterations on the exact forces with a finite-difference "
+                    "tangent and a sparse direct solve (a few iterations per load step; not "
+                    "with self-contact). `relaxation`: dynamic relaxation with fictitious "
+                    "masses and kinetic damping (no matrix; slow on thin shells)."},
     {.path = "static.tolerance",
      .unit = "-",
      .presence = Presence::defaulted,
@@ -79,7 +91,8 @@ const KeySpec scene_keys[] = {
      .default_value = "1000000",
      .min = at_least(1),
      .rule = "only with scene.static = true",
-     .description = "Relaxation steps before the solve counts as not converged (exit 3)."},
+     .description = "Newton iterations, or relaxation steps, before the solve counts as not "
+                    "converged (exit 3); a solve whose residual stops falling stops earlier."},
     {.path = "static.load_steps",
      .kind = ValueKind::integer,
      .unit = "-",
@@ -96,9 +109,8 @@ const KeySpec scene_keys[] = {
      .default_value = "false",
      .rule = "only with scene.static = true",
      .description = "`true`: the linear (small-displacement) response, which linear shell "
-                    "references quote: two relaxations at +5 % and -5 % of the loads combined "
-                    "by central difference. `false`: the geometrically nonlinear equilibrium "
-                    "under the full loads."},
+                    "references quote: one solve of K0 u = f with the tangent at the reference. "
+                    "`false`: the geometrically nonlinear equilibrium under the full loads."},
     {.path = "shell.geometry",
      .kind = ValueKind::choice,
      .presence = Presence::defaulted,

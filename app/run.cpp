@@ -100,20 +100,24 @@ double Run::energy_error(const Energies& e) const {
     return scale == 0.0 ? 0.0 : std::abs(e.balance() - initial_balance_) / scale;
 }
 
-RelaxationResult Run::relax(const RelaxationSettings& settings, bool linear) {
+StaticResult Run::solve_static(const StaticSettings& settings, StaticMethod method, bool linear) {
     if (!initial_state_checked_) {
         initial_state_checked_ = true;
         check();
     }
-    const RelaxationResult result = linear ? linear_static_response(model_, state_, settings)
-                                           : relax_to_static(model_, state_, settings);
+    const StaticResult result = linear ? linear_static_response(model_, state_, settings)
+                                : method == StaticMethod::newton
+                                    ? newton_to_static(model_, state_, settings)
+                                    : relax_to_static(model_, state_, settings);
     record_step();
     record_sample();
     const Health health = check_health(model_, state_);
     if (health.trouble == Trouble::not_finite)
-        fail("non-finite state at " + master_text(health.master) +
-             " in the static solve: lower time.safety (now " + format_number(settings_.safety) +
-             ")");
+        fail("non-finite state at " + master_text(health.master) + " in the static solve: " +
+             (method == StaticMethod::relaxation && !linear
+                  ? "lower time.safety (now " + format_number(settings_.safety) + ")"
+                  : std::string("raise static.load_steps (now ") +
+                        std::to_string(settings.load_steps) + ")"));
     return result;
 }
 

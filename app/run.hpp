@@ -7,7 +7,7 @@
 
 #include "engine/diagnostics.hpp"
 #include "engine/state.hpp"
-#include "engine/static_solve.hpp"
+#include "engine/newton_static.hpp"
 
 #include <vector>
 
@@ -43,9 +43,10 @@ class Run {
     long long steps_to_reach(double end_time) const;
     // Throws NumericalFailure when the current state is unhealthy or the energy drifted.
     void check();
-    // Static equilibrium by dynamic relaxation from the current state (its time advances
-    // through the loads' ramps); records the final state and checks its health.
-    RelaxationResult relax(const RelaxationSettings& settings, bool linear = false);
+    // Static equilibrium (or with linear, the linear response) from the current state, its
+    // time moved to the end of the loads' ramps; records the final state and checks its health.
+    StaticResult solve_static(const StaticSettings& settings,
+                              StaticMethod method = StaticMethod::newton, bool linear = false);
 
     // Drift of the energy balance (kinetic + strain + contact - external work + dissipated)
     // since t = 0, relative to the largest of the initial total energy and the magnitudes of

@@ -547,9 +547,16 @@ class SceneReader {
             scene.static_load_steps = static_cast<int>(std::min<long long>(
                 keys_.integer("static.load_steps"), std::numeric_limits<int>::max()));
             scene.static_linear = keys_.boolean("static.linear");
+            scene.static_method = keys_.choice("static.method") == 0 ? StaticMethod::newton
+                                                                     : StaticMethod::relaxation;
+            if (scene.static_linear && scene.static_method == StaticMethod::relaxation)
+                keys_.fail("static.method",
+                           "\"relaxation\" cannot give the linear response: static.linear "
+                           "solves K0 u = f with the Newton tangent",
+                           "\"newton\" with static.linear = true");
         } else {
             for (const char* key : {"static.tolerance", "static.max_iterations",
-                                    "static.load_steps", "static.linear"})
+                                    "static.load_steps", "static.linear", "static.method"})
                 if (keys_.has(key))
                     keys_.fail(key, "is used only by a static solve", "with scene.static = true");
             scene.duration = keys_.number("scene.duration");
@@ -805,53 +812,51 @@ class SceneReader {
     }
 
     void read_loads(Scene& scene) {
-        for_each_entry("load", load_key_table(),
-                       [&](TableReader& entry, const toml::table& table, const std::string& label,
-                           std::string_view type) {
-                           constexpr LoadType types[] = {LoadType::gravity,  LoadType::surface,
-                                                         LoadType::pressure, LoadType::point,
-                                                         LoadType::line,     LoadType::moment};
-                           LoadEntry load;
-                           load.label = label;
-                           load.location = locator_.where(label, table.source());
-                           load.type = types[entry.choice("type")];
-                           const char* vector_key = nullptr;
-                           switch (load.type) {
-                           case LoadType::gravity:
-                               vector_key = "acceleration";
-                               break;
-                           case LoadType::surface:
-                               vector_key = "traction";
-                               break;
-                           case LoadType::pressure:
-                               load.pressure = entry.number("pressure", type);
-                               break;
-                           case LoadType::point:
-                           case LoadType::line:
-                               vector_key = "force";
-                               break;
-                           case LoadType::moment:
-                               vector_key = "moment";
-                               break;
-                           }
-                           if (vector_key)
-                               std::ranges::copy(entry.vector<3>(vector_key, type), load.vector);
-                           if (load.type == LoadType::point || load.type == LoadType::line ||
-                               load.type == LoadType::moment)
-                               load.selection = read_selection(scene, entry, table, label, type);
-                           load.ramp = read_ramp(entry, type);
-                           if (entry.has("ramp.end")) {
-                               load.ramp.end = entry.number("ramp.end", type);
-                               if (!(load.ramp.end > load.ramp.start + load.ramp.duration))
-                                   entry.fail("ramp.end",
-                                              "must come after the ramp is complete (" +
-                                                  format_number(load.ramp.start +
-                                                                load.ramp.duration) +
-                                                  " s)",
-                                              "ramp.end > ramp.start + ramp.duration");
-                           }
-                           scene.loads.push_back(load);
-                       });
+        for_each_entry(
+            "load", load_key_table(),
+            [&](TableReader& entry, const toml::table& table, const std::string& label,
+                std::string_view type) {
+                constexpr LoadType types[] = {LoadType::gravity,  LoadType::surface,
+                                              LoadType::pressure, LoadType::point,
+                                              LoadType::line,     LoadType::moment};
+                LoadEntry load;
+                load.label = label;
+                load.location = locator_.where(label, table.source());
+                load.type = types[entry.choice("type")];
+                const char* vector_key = nullptr;
+                switch (load.type) {
+                case LoadType::gravity:
+                    vector_key = "acceleration";
+                    break;
+                case LoadType::surface:
+                    vector_key = "traction";
+                    break;
+                case LoadType::pressure:
+                    load.pressure = entry.number("pressure", type);
+                    break;
+                case LoadType::point:
+                case LoadType::line:
+                    vector_key = "force";
+                    break;
+                case LoadType::moment:
+                    vector_key = "moment";
+                    break;
+                }
+                if (vector_key) std::ranges::copy(entry.vector<3>(vector_key, type), load.vector);
+                if (load.type == LoadType::point || load.type == LoadType::line ||
+                    load.type == LoadType::moment)
+                    load.selection = read_selection(scene, entry, table, label, type);
+                load.ramp = read_ramp(entry, type);
+                if (entry.has("ramp.end")) {
+                    load.ramp.end = entry.number("ramp.end", type);
+                    if (!(load.ramp.end > load.ramp.start + load.ramp.duration))
+                        entry.fail("ramp.end",
+                                   "must come after the ramp is complete (" +
+                                       format_number(load.ramp.start + load.ramp.duration) + " s)",
+                                   "ramp.end > ramp.start + ramp.duration");
+                }
+                scene.loads.push_back(load);
+            });
     }
 
     void read_obstacles(Scene& scene) {
@@ -897,6 +902,12 @@ class SceneReader {
         scene.damping.start = keys_.number("damping.start");
         read_obstacles(scene);
         scene.self_contact.enabled = keys_.boolean("self_contact.enabled");
+        if (scene.self_contact.enabled && scene.static_solve &&
+            scene.static_method == StaticMethod::newton)
+            keys_.fail("self_contact.enabled",
+                       "cannot be true in a Newton static solve: its tangent couples only "
+                       "stencil neighbours",
+                       "static.method = \"relaxation\" with self-contact");
         if (scene.self_contact.enabled) {
             scene.self_contact.distance = keys_.number("self_contact.distance");
             scene.self_contact.stiffness = keys_.number("self_contact.stiffness");

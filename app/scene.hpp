@@ -103,6 +103,8 @@ struct RenderSettings {
     render::Camera camera;
 };
 
+enum class StaticMethod { newton, relaxation };
+
 struct Scene {
     std::string file; // the scene file as given
     std::string name;
@@ -113,6 +115,7 @@ struct Scene {
     long long static_max_iterations = 0; // steps
     int static_load_steps = 1;           // equal load increments
     bool static_linear = false;          // the linear response instead of the nonlinear one
+    StaticMethod static_method = StaticMethod::newton; // static.method
 
     ShellSpec shell;
     double size[2] = {0, 0}; // rectangle side lengths (m)

@@ -47,9 +47,17 @@ RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& fac
     // Relaxation removes kinetic energy on purpose: no balance to report.
     if (facts.relaxation) summary.energy_rel_error_max = std::numeric_limits<double>::quiet_NaN();
     if (facts.relaxation)
-        summary.static_solve = StaticSummary{facts.relaxation->converged, facts.relaxation->steps,
-                                             facts.relaxation->resets, facts.relaxation->residual,
-                                             facts.static_tolerance, facts.static_linear};
+        summary.static_solve =
+            StaticSummary{facts.static_linear                           ? "linear"
+                          : facts.static_method == StaticMethod::newton ? "newton"
+                                                                        : "relaxation",
+                          facts.relaxation->converged,
+                          facts.relaxation->steps,
+                          facts.relaxation->resets,
+                          facts.relaxation->load_cuts,
+                          facts.relaxation->residual,
+                          facts.static_tolerance,
+                          facts.static_linear};
     for (std::size_t p = 0; p < run.probes().size(); ++p) {
         const Probe& probe = run.probes()[p];
         const ProbeHistory& history = run.probe_history(p);
@@ -85,11 +93,12 @@ std::string summary_text(const RunSummary& s) {
             format_number(s.time_reached) +
             (s.static_solve ? " s\n" : " of " + format_number(s.duration) + " s\n");
     if (const auto& r = s.static_solve)
-        text += std::string("  static solve") + (r->linear ? " (linear response) " : " ") +
-                (r->converged ? "converged" : "did not converge") +
-                " in " + std::to_string(r->iterations) + " iterations (" +
-                std::to_string(r->resets) + " resets), residual " +
-                format_number(r->residual, "%.3g") + " (tolerance " +
+        text += "  static solve (" + r->method + ") " +
+                (r->converged ? "converged" : "did not converge") + " in " +
+                std::to_string(r->iterations) + " iterations (" +
+                (r->method == "relaxation" ? std::to_string(r->resets) + " resets"
+                                           : std::to_string(r->load_cuts) + " load cuts") +
+                "), residual " + format_number(r->residual, "%.3g") + " (tolerance " +
                 format_number(r->tolerance, "%.3g") + ")\n";
     text += "  wall " + format_number(s.wall_s, "%.3g") + " s, " +
             format_number(s.master_steps_per_s, "%.3g") + " master-steps/s on " +

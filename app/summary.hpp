@@ -23,8 +23,9 @@ struct ProbeSummary {
 };
 
 struct StaticSummary {
+    std::string method; // "newton", "relaxation" or "linear"
     bool converged = false;
-    long long iterations = 0, resets = 0;
+    long long iterations = 0, resets = 0, load_cuts = 0;
     double residual = 0.0, tolerance = 0.0;
     bool linear = false; // the linear response (static.linear) rather than the nonlinear one
 };
@@ -61,9 +62,10 @@ struct RunFacts {
     double wall_s = 0.0;    // s spent stepping
     int threads = 1;
     std::string failure;                        // empty when the run finished
-    std::optional<RelaxationResult> relaxation; // a static solve
+    std::optional<StaticResult> relaxation; // a static solve
     double static_tolerance = 0.0;
     bool static_linear = false;
+    StaticMethod static_method = StaticMethod::newton;
 };
 
 RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& facts);

@@ -218,23 +218,7 @@ class Relaxation {
         }
     }
 
-    // Internal forces plus the loads at load_factor times their final value.
-    void compute_forces(double load_factor) {
-        kernel::slave_pass(model_, state_);
-        kernel::gather_pass(model_, state_, 0.0);
-        if (model_.contact.active()) add_contact_forces(model_, state_);
-        if (model_.loads.empty()) return;
-        apply_loads(model_, state_, 0.0);
-        if (load_factor == 1.0) return;
-        for (std::size_t k = 0; k < state_.force.size(); ++k) {
-            state_.force[k] -= (1.0 - load_factor) * state_.external_force[k];
-            state_.external_force[k] *= load_factor;
-        }
-        for (std::size_t k = 0; k < state_.external_director_force.size(); ++k) {
-            state_.director_force[k] -= (1.0 - load_factor) * state_.external_director_force[k];
-            state_.external_director_force[k] *= load_factor;
-        }
-    }
+    void compute_forces(double load_factor) { compute_static_forces(model_, state_, load_factor); }
 
     double residual() const { return residual_of(model_, state_, held_); }
 
@@ -347,15 +331,34 @@ double peak_offset(double before, double middle, double after) {
 
 constexpr int max_mass_increases = 30;
 constexpr int steps_per_residual_check = 10;
+// A residual that has not set a new minimum (below 0.999 of the best) for this many steps
+// has stalled at its round-off floor or in a creeping mode; more steps would not help.
+constexpr long long stall_window = 50000;
 
 } // namespace
+
+void compute_static_forces(const Model& model, State& state, double load_factor) {
+    kernel::slave_pass(model, state);
+    kernel::gather_pass(model, state, 0.0);
+    if (model.contact.active()) add_contact_forces(model, state);
+    if (model.loads.empty()) return;
+    apply_loads(model, state, 0.0);
+    if (load_factor == 1.0) return;
+    for (std::size_t k = 0; k < state.force.size(); ++k) {
+        state.force[k] -= (1.0 - load_factor) * state.external_force[k];
+        state.external_force[k] *= load_factor;
+    }
+    for (std::size_t k = 0; k < state.external_director_force.size(); ++k) {
+        state.director_force[k] -= (1.0 - load_factor) * state.external_director_force[k];
+        state.external_director_force[k] *= load_factor;
+    }
+}
 
 double static_residual(const Model& model, const State& state) {
     return residual_of(model, state, held_by(model));
 }
 
-RelaxationResult relax_to_static(const Model& model, State& state,
-                                 const RelaxationSettings& settings) {
+StaticResult relax_to_static(const Model& model, State& state, const StaticSettings& settings) {
     if (!(settings.tolerance > 0))
         throw std::invalid_argument("static solve: tolerance must be positive");
     if (settings.max_steps < 1)
@@ -365,7 +368,7 @@ RelaxationResult relax_to_static(const Model& model, State& state,
     for (const Load& load : model.loads)
         state.time = std::max(state.time, load.ramp.start + load.ramp.duration);
 
-    RelaxationResult result;
+    StaticResult result;
     Relaxation relaxation(model, state);
     relaxation.zero_velocities();
     relaxation.update_masses();
@@ -379,6 +382,8 @@ RelaxationResult relax_to_static(const Model& model, State& state,
         // Kinetic energies at the last two half steps since the last reset.
         double before = 0, middle = 0;
         int samples = 0;
+        double best = result.residual;
+        long long best_step = result.steps;
         while (!converged && result.steps < settings.max_steps) {
             // A fresh start from rest takes a half kick, so velocities sit at half steps.
             relaxation.kick(samples == 0 ? 0.5 : 1.0);
@@ -417,6 +422,13 @@ RelaxationResult relax_to_static(const Model& model, State& state,
             if (result.steps % steps_per_residual_check == 0) {
                 result.residual = relaxation.residual();
                 converged = result.residual < settings.tolerance;
+                if (result.residual < 0.999 * best) {
+                    best = result.residual;
+                    best_step = result.steps;
+                } else if (result.steps - best_step > stall_window) {
+                    result.stalled = true;
+                    break;
+                }
             }
         }
         if (!converged) break;
@@ -424,50 +436,6 @@ RelaxationResult relax_to_static(const Model& model, State& state,
     }
     relaxation.zero_velocities();
     state.step += result.steps;
-    return result;
-}
-
-RelaxationResult linear_static_response(const Model& model, State& state,
-                                        const RelaxationSettings& settings, double fraction) {
-    if (!(fraction > 0.0 && fraction <= 1.0))
-        throw std::invalid_argument("linear static response: fraction must lie in (0, 1]");
-    State plus = state, minus = state;
-    RelaxationSettings scaled = settings;
-    scaled.load_scale = settings.load_scale * fraction;
-    const RelaxationResult up = relax_to_static(model, plus, scaled);
-    scaled.load_scale = -scaled.load_scale;
-    scaled.max_steps = std::max<long long>(1, settings.max_steps - up.steps);
-    const RelaxationResult down = relax_to_static(model, minus, scaled);
-
-    const double inverse = 1.0 / (2.0 * fraction);
-    for (std::size_t k = 0; k < state.position.size(); ++k)
-        state.position[k] += inverse * (plus.position[k] - minus.position[k]);
-    if (model.rotations == Rotations::small) {
-        for (std::size_t k = 0; k < state.theta.size(); ++k)
-            state.theta[k] += inverse * (plus.theta[k] - minus.theta[k]);
-    } else {
-        for (int i = 0; i < model.masters; ++i) {
-            double* d = &state.director[3 * i];
-            for (int k = 0; k < 3; ++k)
-                d[k] += inverse * (plus.director[3 * i + k] - minus.director[3 * i + k]);
-            const double length = vec3::norm(d);
-            for (int k = 0; k < 3; ++k)
-                d[k] /= length;
-        }
-    }
-    state.time = plus.time;
-    state.step = plus.step + minus.step - state.step; // the iterations of both solves
-    std::fill(state.velocity.begin(), state.velocity.end(), 0.0);
-    std::fill(state.angular_velocity.begin(), state.angular_velocity.end(), 0.0);
-    std::fill(state.theta_rate.begin(), state.theta_rate.end(), 0.0);
-    finish_state_edit(model, state);
-
-    RelaxationResult result;
-    result.converged = up.converged && down.converged;
-    result.steps = up.steps + down.steps;
-    result.resets = up.resets + down.resets;
-    result.mass_increases = up.mass_increases + down.mass_increases;
-    result.residual = std::max(up.residual, down.residual);
     return result;
 }
 

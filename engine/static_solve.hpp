@@ -10,10 +10,11 @@
 
 namespace hmps {
 
-struct RelaxationSettings {
+struct StaticSettings {
     // Relative residual (static_residual) at which the state counts as in equilibrium.
     double tolerance = 1e-6;
-    long long max_steps = 1000000; // pseudo-time steps over all load steps
+    // Relaxation: pseudo-time steps over all load steps; Newton: iterations.
+    long long max_steps = 1000000;
     // Geometrically nonlinear problems: the loads are applied in this many equal increments,
     // each relaxed to the tolerance before the next (the last one is the full load).
     int load_steps = 1;
@@ -21,9 +22,16 @@ struct RelaxationSettings {
     double load_scale = 1.0;
 };
 
-struct RelaxationResult {
+struct StaticResult {
     bool converged = false;
-    long long steps = 0;
+    // Stopped before max_steps because the residual stopped falling (relaxation: no new
+    // minimum below 0.999 of the best for 50 000 steps; Newton: an increment halved 12 times).
+    bool stalled = false;
+    // Newton: stalled far below the starting residual, at the round-off floor of the forces
+    // (positions are absolute, so a large shell with tiny displacements has a high floor).
+    bool round_off_floor = false;
+    long long steps = 0;    // relaxation steps or Newton iterations
+    int load_cuts = 0;      // Newton: load increments halved after stalling
     long long resets = 0;   // kinetic-energy peaks at which the velocities were zeroed
     int mass_increases = 0; // restarts with doubled fictitious masses after an instability
     double residual = 0.0;  // final relative residual
@@ -38,19 +46,10 @@ double static_residual(const Model& model, const State& state);
 // Relaxes the state in place. Loads act at their final value: the state's time is moved to
 // the end of the last load ramp; velocities are zero on return (the static solution).
 // Throws std::invalid_argument for a non-positive tolerance, step budget or load step count.
-RelaxationResult relax_to_static(const Model& model, State& state,
-                                 const RelaxationSettings& settings);
+StaticResult relax_to_static(const Model& model, State& state, const StaticSettings& settings);
 
-// The linear (small-displacement) response u = K0^-1 f, the quantity linear shell references
-// quote: the energy is geometrically exact, so a plain static solve gives the nonlinear answer,
-// which for a shell that deflects by its thickness differs by many per cent (the Scordelis-Lo
-// roof at its full load: 15 % stiffer). Two relaxations at +fraction and -fraction of the loads
-// combined by central difference, (u+ - u-) / (2 fraction), cancel the quadratic term; the
-// state is set to X + u, with the director increments combined the same way. The result adds
-// up both solves (converged only if both are; residual the larger).
-// Throws std::invalid_argument as relax_to_static does, or for a fraction outside (0, 1].
-RelaxationResult linear_static_response(const Model& model, State& state,
-                                        const RelaxationSettings& settings,
-                                        double fraction = 0.05);
+// Internal forces plus the loads at load_factor times their final value (state.force and
+// state.director_force; state.external_force and external_director_force scaled likewise).
+void compute_static_forces(const Model& model, State& state, double load_factor);
 
 } // namespace hmps

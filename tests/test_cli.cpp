@@ -271,14 +271,15 @@ TEST_CASE("hmps run solves a static scene and reports it", "[cli][run][static]")
         {"run", directory.file("beam.toml"), "--out", out, "--set", "load[0].ramp.duration=0.05"});
     INFO(result.err);
     REQUIRE(result.exit_code == 0);
-    CHECK_THAT(result.out, Contains("static solve converged") &&
+    CHECK_THAT(result.out, Contains("static solve (newton) converged") &&
                                Contains("rotary inertia not scaled (auto: h >= spacing)") &&
                                Contains("probe tip") && Contains("displacement"));
     const Json summary = parse_json(read_text(out + "/summary.json"));
     const Json& solve = summary["static"];
     CHECK(solve["converged"].boolean);
+    CHECK(solve["method"].string == "newton");
     CHECK(solve["iterations"].number > 0);
-    CHECK(solve["resets"].number > 0);
+    CHECK(solve["load_cuts"].number == 0);
     CHECK(solve["residual"].number <= solve["tolerance"].number);
     CHECK(solve["tolerance"].number == 1e-6);
     CHECK(summary["time_reached"].number >= 0.05); // the ramp ran to its end
@@ -289,22 +290,40 @@ TEST_CASE("hmps run solves a static scene and reports it", "[cli][run][static]")
                             10.0 * 2.0 / (5.0 / 6.0 * 0.5e7 * 0.4 * 0.4);
     const Json& u = summary["probes"]["tip"]["displacement"];
     CHECK(-u.array[2].number == Approx(expected).epsilon(0.03));
+
+    // The relaxation reaches the same equilibrium, to its tolerance.
+    const CommandResult relaxed =
+        run_hmps({"run", directory.file("beam.toml"), "--out", directory.file("relaxed"), "--set",
+                  "static.method=\"relaxation\"", "--quiet"});
+    REQUIRE(relaxed.exit_code == 0);
+    const Json by_relaxation = parse_json(read_text(directory.file("relaxed") + "/summary.json"));
+    CHECK(by_relaxation["static"]["method"].string == "relaxation");
+    CHECK(by_relaxation["static"]["resets"].number > 0);
+    CHECK(by_relaxation["probes"]["tip"]["displacement"].array[2].number ==
+          Approx(u.array[2].number).epsilon(1e-4));
 }
 
 TEST_CASE("a static solve that does not converge exits 3 naming the keys to change",
           "[cli][run][static]") {
     ScratchDirectory directory;
     write_text(directory.file("beam.toml"), static_beam_scene);
-    const CommandResult result =
-        run_hmps({"run", directory.file("beam.toml"), "--out", directory.file("out"), "--set",
-                  "static.max_iterations=10", "--quiet"});
-    CHECK(result.exit_code == 3);
-    CHECK(std::count(result.err.begin(), result.err.end(), '\n') == 1);
-    CHECK_THAT(result.err, Contains("did not converge in 10 iterations") &&
-                               Contains("static.max_iterations") && Contains("static.tolerance"));
-    const Json summary = parse_json(read_text(directory.file("out") + "/summary.json"));
-    CHECK_FALSE(summary["static"]["converged"].boolean);
-    CHECK(summary["status"].string == "failed");
+    for (const char* method : {"newton", "relaxation"}) {
+        const bool newton = std::string(method) == "newton";
+        const std::string out = directory.file(std::string("out_") + method);
+        const CommandResult result =
+            run_hmps({"run", directory.file("beam.toml"), "--out", out, "--set",
+                      std::string("static.method=\"") + method + "\"", "--set",
+                      newton ? "static.max_iterations=1" : "static.max_iterations=10", "--quiet"});
+        CHECK(result.exit_code == 3);
+        CHECK(std::count(result.err.begin(), result.err.end(), '\n') == 1);
+        CHECK_THAT(result.err, Contains(newton ? "did not converge in 1 Newton iterations"
+                                               : "did not converge in 10 relaxation steps") &&
+                                   Contains("static.max_iterations") &&
+                                   Contains("static.tolerance"));
+        const Json summary = parse_json(read_text(out + "/summary.json"));
+        CHECK_FALSE(summary["static"]["converged"].boolean);
+        CHECK(summary["status"].string == "failed");
+    }
 }
 
 TEST_CASE("a static scene takes no end time and cannot be rendered", "[cli][static][errors]") {

@@ -251,8 +251,8 @@ TEST_CASE("an end moment bends a cantilever to M L / EI and M L^2 / (2 EI)", "[m
         const double moment = scale * rotation * probe.bending_stiffness; // L = 1 m
         const MomentStrip strip = moment_strip(moment, Rotations::finite);
         State state = make_rest_state(strip.model);
-        RelaxationSettings relax;
-        const RelaxationResult result = relax_to_static(strip.model, state, relax);
+        StaticSettings relax;
+        const StaticResult result = relax_to_static(strip.model, state, relax);
         REQUIRE(result.converged);
         double deflection = 0, turn = 0;
         for (int i : strip.tip) {

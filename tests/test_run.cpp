@@ -405,8 +405,9 @@ TEST_CASE("a static solve of a thick cantilever matches Timoshenko beam theory",
     Setup setup = build_setup(scene);
     Run run(std::move(setup.model), std::move(setup.state), std::move(setup.probes),
             settings_for(setup, 1.0));
-    const RelaxationResult result = run.relax(
-        {.tolerance = scene.static_tolerance, .max_steps = scene.static_max_iterations});
+    const StaticResult result = run.solve_static(
+        {.tolerance = scene.static_tolerance, .max_steps = scene.static_max_iterations},
+        scene.static_method);
     REQUIRE(result.converged);
     CHECK(run.state().time >= 0.1); // the ramp finished
     const double load = q * width, inertia = width * h * h * h / 12.0;

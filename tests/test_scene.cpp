@@ -640,6 +640,13 @@ plane = { point = [0, 0, 0], normal = [-1, 0, 0] }
         CHECK(scene.static_tolerance == 1e-4);
         CHECK(scene.static_max_iterations == 1000000);
         CHECK(scene.static_load_steps == 1);
+        CHECK(scene.static_method == StaticMethod::newton);
+        CHECK_FALSE(scene.static_linear);
+    }
+    SECTION("a static scene by relaxation") {
+        const Scene scene = loaded(replaced(cantilever, "duration = 20.0", "static = true"),
+                                   {"static.method=\"relaxation\""});
+        CHECK(scene.static_method == StaticMethod::relaxation);
     }
     SECTION("a static scene in load steps") {
         const Scene scene = loaded(replaced(cantilever, "duration = 20.0", "static = true"),
@@ -808,6 +815,31 @@ TEST_CASE("a static scene rejects a duration and static keys need a static scene
         const Attempt attempt = input_error(
             replaced(cantilever, "duration = 20.0", "static = true"), {"static.load_steps=0"});
         CHECK_THAT(attempt.message, Contains("--set static.load_steps") && Contains(">= 1"));
+    }
+    SECTION("a static method without a static solve") {
+        const Attempt attempt = input_error(cantilever, {"static.method=\"newton\""});
+        CHECK_THAT(attempt.message,
+                   Contains("--set static.method") && Contains("with scene.static = true"));
+    }
+    SECTION("an unknown static method") {
+        const Attempt attempt = input_error(
+            replaced(cantilever, "duration = 20.0", "static = true"), {"static.method=\"cg\""});
+        CHECK_THAT(attempt.message,
+                   Contains("--set static.method") && Contains("newton") && Contains("relaxation"));
+    }
+    SECTION("the linear response by relaxation") {
+        const Attempt attempt =
+            input_error(replaced(cantilever, "duration = 20.0", "static = true"),
+                        {"static.linear=true", "static.method=\"relaxation\""});
+        CHECK_THAT(attempt.message, Contains("--set static.method") && Contains("K0 u = f") &&
+                                        Contains("\"newton\" with static.linear = true"));
+    }
+    SECTION("self-contact in a Newton solve") {
+        const Attempt attempt =
+            input_error(replaced(cantilever, "duration = 20.0", "static = true"),
+                        {"self_contact.enabled=true"});
+        CHECK_THAT(attempt.message, Contains("--set self_contact.enabled") &&
+                                        Contains("static.method = \"relaxation\""));
     }
     SECTION("a fractional load step count") {
         const Attempt attempt = input_error(

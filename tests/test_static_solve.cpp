@@ -14,7 +14,7 @@ using namespace hmps::test;
 namespace {
 
 struct StaticAnswer {
-    RelaxationResult result;
+    StaticResult result;
     double tip = 0, strain = 0, half_work = 0;
 };
 
@@ -52,7 +52,7 @@ StaticAnswer solve_tip_load(const StripSpec& spec) {
     settings.loads = {tip};
     const Model model = build_model(g, settings);
     State state = make_rest_state(model);
-    RelaxationSettings relax;
+    StaticSettings relax;
     relax.tolerance = 1e-6;
     relax.load_steps = spec.load_steps;
     StaticAnswer answer;
@@ -135,35 +135,44 @@ TEST_CASE("the static solve rejects a bad tolerance, step budget or load step co
     PlateSpec spec;
     const Model model = plate_model(spec);
     State state = make_rest_state(model);
-    CHECK_THROWS_AS(relax_to_static(model, state, RelaxationSettings{0.0, 10, 1}),
+    CHECK_THROWS_AS(relax_to_static(model, state, StaticSettings{0.0, 10, 1}),
                     std::invalid_argument);
-    CHECK_THROWS_AS(relax_to_static(model, state, RelaxationSettings{1e-6, 0, 1}),
+    CHECK_THROWS_AS(relax_to_static(model, state, StaticSettings{1e-6, 0, 1}),
                     std::invalid_argument);
-    CHECK_THROWS_AS(relax_to_static(model, state, RelaxationSettings{1e-6, 10, 0}),
+    CHECK_THROWS_AS(relax_to_static(model, state, StaticSettings{1e-6, 10, 0}),
                     std::invalid_argument);
     // A state already in equilibrium converges at once.
-    const RelaxationResult rest = relax_to_static(model, state, RelaxationSettings{1e-6, 10, 1});
+    const StaticResult rest = relax_to_static(model, state, StaticSettings{1e-6, 10, 1});
     CHECK(rest.converged);
     CHECK(rest.steps == 0);
     CHECK(rest.residual == 0.0);
 }
 
-TEST_CASE("the linear response of a strip under a large end shear is beam theory",
-          "[static][linear]") {
-    // Sze, Liu & Lo's strip (L 10, b 1, t 0.1, E 1.2e6, nu 0) at P = 4: the nonlinear tip
-    // deflection is 6.698, half the linear P L^3 / (3 EI) + P L / (k G A) = 13.337.
-    const Model model = sze_strip_model(0.5);
+TEST_CASE("a relaxation whose residual stops falling stops as stalled", "[static]") {
+    // 1e-14 of the load is below the round-off floor of the forces: the residual settles
+    // there, and the solve stops long before its budget of steps.
+    StripSpec spec;
+    spec.length = 2, spec.width = 1, spec.spacing = 0.25, spec.thickness = 0.25;
+    const ShellGeometry g = make_rectangle({spec.length, spec.width, spec.spacing});
+    ModelSettings strip;
+    strip.thickness = spec.thickness;
+    strip.material = spec.material;
+    strip.support.assign(g.masters(), Support::free);
+    for (int i : select_edge(g, Edge::x_min))
+        strip.support[i] = Support::clamp;
+    LoadSpec tip;
+    tip.kind = LoadKind::line;
+    tip.vector[2] = spec.load;
+    tip.masters = select_edge(g, Edge::x_max);
+    strip.loads = {tip};
+    const Model model = build_model(g, strip);
     State state = make_rest_state(model);
-    const RelaxationResult result = linear_static_response(model, state, RelaxationSettings{});
-    REQUIRE(result.converged);
-    const double point[3] = {10, 0.5, 0};
-    const int tip = nearest_master(model, point);
-    const double EI = 1.2e6 * 0.1 * 0.1 * 0.1 / 12, kGA = 5.0 / 6.0 * 0.6e6 * 0.1;
-    const double linear = 4.0 * 1000 / (3 * EI) + 4.0 * 10 / kGA;
-    CHECK(state.position[3 * tip + 2] == Approx(linear).epsilon(0.01));
-    CHECK(std::fabs(state.position[3 * tip] - 10.0) < 1e-3 * linear); // no shortening
-    for (double v : state.velocity)
-        CHECK(v == 0.0);
-    CHECK_THROWS_AS(linear_static_response(model, state, RelaxationSettings{}, 0.0),
-                    std::invalid_argument);
+    StaticSettings settings;
+    settings.tolerance = 1e-14;
+    settings.max_steps = 5000000;
+    const StaticResult result = relax_to_static(model, state, settings);
+    CHECK_FALSE(result.converged);
+    CHECK(result.stalled);
+    CHECK(result.steps < settings.max_steps / 5);
+    CHECK(result.residual < 1e-8); // it did relax, to the floor
 }

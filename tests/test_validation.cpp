@@ -15,10 +15,10 @@ TEST_CASE("Sze, Liu & Lo cantilever strip under end shear P = 4", "[validation][
     // at the tip. Finite rotations, 4 load steps, spacing 0.5: w -0.6 %, u -1.3 %.
     const Model model = sze_strip_model(0.5);
     State state = make_rest_state(model);
-    RelaxationSettings relax;
+    StaticSettings relax;
     relax.tolerance = 1e-6;
     relax.load_steps = 4;
-    const RelaxationResult result = relax_to_static(model, state, relax);
+    const StaticResult result = relax_to_static(model, state, relax);
     REQUIRE(result.converged);
     const double tip[3] = {10, 0.5, 0};
     double u[3];
