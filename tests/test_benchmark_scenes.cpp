@@ -1,7 +1,6 @@
 // The validation scenes of scenes/benchmarks/ (run by bench/validation): every one loads and
-// builds, so a change of the scene schema cannot leave them broken unnoticed, and the
-// cheapest, the large-deflection cantilever of Sze, Liu & Lo (2004), runs through the hmps
-// executable against its published tip displacements.
+// builds, so a change of the scene schema cannot leave them broken unnoticed, and every one
+// runs at its own spacing through the hmps executable against its published reference.
 #include "app_test_support.hpp"
 
 #include "app/scene.hpp"
@@ -69,4 +68,53 @@ TEST_CASE("the Sze cantilever reaches the published large-deflection tip displac
     CHECK(u[2].number == Approx(6.698).epsilon(0.02));
     CHECK(-u[0].number == Approx(3.286).epsilon(0.02));
     CHECK(std::abs(u[1].number) < 1e-9);
+}
+
+namespace {
+
+// Runs a benchmark scene as it stands (one thread) and returns its summary.
+Json solved(const std::string& scene, const ScratchDirectory& directory) {
+    const CommandResult result =
+        run_hmps({"run", (benchmarks / (scene + ".toml")).string(), "--threads", "1", "--quiet",
+                  "--out", directory.file(scene)});
+    INFO(result.err);
+    REQUIRE(result.exit_code == 0);
+    Json summary = parse_json(read_text(directory.file(scene + "/summary.json")));
+    REQUIRE(summary["static"]["converged"].boolean);
+    return summary;
+}
+
+double probe_component(const Json& summary, const std::string& probe, int component) {
+    return summary["probes"][probe]["displacement"].array.at(component).number;
+}
+
+} // namespace
+
+TEST_CASE("the linear shell benchmarks meet their references at the scenes' spacings",
+          "[benchmarks][linear]") {
+    ScratchDirectory directory;
+    SECTION("Scordelis-Lo roof: 0.3024 within 2 % (spacing 0.5: +0.45 %)") {
+        const Json summary = solved("scordelis_lo", directory);
+        CHECK(summary["static"]["method"].string == "linear");
+        CHECK(-probe_component(summary, "A", 2) == Approx(0.3024).epsilon(0.02));
+    }
+    SECTION("pinched hemisphere: within 3 % of 0.093 (spacing 0.25: -0.5 %)") {
+        const Json summary = solved("pinched_hemisphere", directory);
+        CHECK(probe_component(summary, "A", 0) == Approx(0.093).epsilon(0.03));
+        // The load at (10, 0, 0) pushes outward along x only.
+        CHECK(std::abs(probe_component(summary, "A", 1)) < 1e-12);
+    }
+    SECTION("pinched cylinder: 1.8248e-5 within 3 % (spacing 10: +1.7 %)") {
+        const Json summary = solved("pinched_cylinder", directory);
+        CHECK(-probe_component(summary, "A", 2) == Approx(1.8248e-5).epsilon(0.03));
+    }
+}
+
+TEST_CASE("the end moment 2 pi EI / L rolls the strip into a closed circle", "[benchmarks]") {
+    // Exact: the tip returns to the root, u = (-L, 0, 0); spacing 0.25 closes it to 0.36 % of L.
+    ScratchDirectory directory;
+    const Json summary = solved("rollup", directory);
+    const double gap =
+        std::hypot(10.0 + probe_component(summary, "tip", 0), probe_component(summary, "tip", 2));
+    CHECK(gap / 10.0 < 0.01);
 }
