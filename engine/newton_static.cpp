@@ -47,20 +47,6 @@ Eigen::MatrixXd allowed_subspace(const Eigen::MatrixXd& frame, const double* pro
     return frame * svd.matrixV().rightCols(columns - rank);
 }
 
-// Two unit vectors perpendicular to the unit vector d (any pair; the tangent only needs a
-// basis of the tilts, not a particular one).
-void perpendicular_pair(const double* d, double* e1, double* e2) {
-    const double x_axis[3] = {1, 0, 0}, y_axis[3] = {0, 1, 0};
-    const double* seed = std::fabs(d[0]) < 0.9 ? x_axis : y_axis;
-    const double along = vec3::dot(seed, d);
-    for (int k = 0; k < 3; ++k)
-        e1[k] = seed[k] - along * d[k];
-    const double length = vec3::norm(e1);
-    for (int k = 0; k < 3; ++k)
-        e1[k] /= length;
-    vec3::cross(d, e1, e2);
-}
-
 Freedoms make_freedoms(const Model& model, const State& state) {
     std::vector<const Projection*> held(model.masters, nullptr);
     for (const Projection& p : model.projections)
@@ -93,7 +79,7 @@ Freedoms make_freedoms(const Model& model, const State& state) {
                         f.theta[4 * i + 2 * c + k] = basis(k, c);
             } else {
                 double e1[3], e2[3];
-                perpendicular_pair(&state.director[3 * i], e1, e2);
+                vec3::perpendicular_pair(&state.director[3 * i], e1, e2);
                 Eigen::MatrixXd frame(3, 2);
                 for (int k = 0; k < 3; ++k)
                     frame(k, 0) = e1[k], frame(k, 1) = e2[k];

@@ -62,19 +62,6 @@ double residual_of(const Model& model, const State& state,
     return std::max(std::sqrt(force), std::sqrt(torque) / model.spacing) / scale;
 }
 
-// Two unit vectors perpendicular to the unit vector d.
-void perpendicular_pair(const double* d, double* e1, double* e2) {
-    const double x_axis[3] = {1, 0, 0}, y_axis[3] = {0, 1, 0};
-    const double* seed = std::fabs(d[0]) < 0.9 ? x_axis : y_axis;
-    const double along = vec3::dot(seed, d);
-    for (int k = 0; k < 3; ++k)
-        e1[k] = seed[k] - along * d[k];
-    const double length = vec3::norm(e1);
-    for (int k = 0; k < 3; ++k)
-        e1[k] /= length;
-    vec3::cross(d, e1, e2);
-}
-
 // Per master, a bound of the absolute row sums of the tangent stiffness at the state
 // (Gershgorin with the Frobenius norms of the 3x3 translation and 2x2 director-tilt blocks,
 // which do not depend on the frames): the material part a_s J^T C J of every slave, J the
@@ -122,7 +109,7 @@ StiffnessBound stiffness_bound(const Model& model, const State& state) {
             const int e = begin + a, j = model.stencil_master[e];
             const double b1 = model.stencil_weight[2 * e], b2 = model.stencil_weight[2 * e + 1];
             double t1[3], t2[3];
-            perpendicular_pair(&state.director[3 * j], t1, t2);
+            vec3::perpendicular_pair(&state.director[3 * j], t1, t2);
             for (int k = 0; k < 3; ++k) {
                 J(0, 5 * a + k) = b1 * g1[k];
                 J(1, 5 * a + k) = b2 * g2[k];

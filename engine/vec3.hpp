@@ -30,4 +30,18 @@ inline void rotate(double* v, const double* axis, double angle) {
         v[k] = v[k] * c + axv[k] * s + axis[k] * along;
 }
 
+// Two unit vectors e1, e2 perpendicular to the unit vector d with (e1, e2, d) right-handed:
+// any such pair (tangent bases only need one).
+inline void perpendicular_pair(const double* d, double* e1, double* e2) {
+    const double x_axis[3] = {1, 0, 0}, y_axis[3] = {0, 1, 0};
+    const double* seed = std::fabs(d[0]) < 0.9 ? x_axis : y_axis;
+    const double along = dot(seed, d);
+    for (int k = 0; k < 3; ++k)
+        e1[k] = seed[k] - along * d[k];
+    const double length = norm(e1);
+    for (int k = 0; k < 3; ++k)
+        e1[k] /= length;
+    cross(d, e1, e2);
+}
+
 } // namespace hmps::vec3
