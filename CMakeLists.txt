@@ -53,6 +53,9 @@ target_link_libraries(hmps_render PUBLIC hmps_engine glm::glm PRIVATE PkgConfig:
 find_package(Threads REQUIRED)
 target_link_libraries(hmps_app PUBLIC hmps_render Threads::Threads)
 
+add_executable(hmps_throughput bench/throughput.cpp)
+target_link_libraries(hmps_throughput PRIVATE hmps_engine)
+
 add_executable(hmps_render_benchmark bench/render_benchmark.cpp)
 target_link_libraries(hmps_render_benchmark PRIVATE hmps_render)
 
