@@ -51,6 +51,7 @@ std::string summary_json(const RunSummary& s) {
     json.key("rotations").value(s.rotations);
     json.key("rotary_inertia_scaling").value(s.rotary_inertia_scaling);
     json.key("rotary_inertia_reason").value(s.rotary_inertia_reason);
+    json.key("director_hourglass").value(s.director_hourglass);
     json.key("threads").value(s.threads);
     json.key("duration").value(s.duration);
     json.key("time_reached").value(s.time_reached);

@@ -232,6 +232,15 @@ const KeySpec scene_keys[] = {
      .description = "Rotary inertia rho A max(h^3/12, h dx^2/12) instead of rho A h^3/12, so "
                     "rotation no longer limits the time step of thin shells; `\"auto\"` "
                     "turns it on when h < dx (the actual spacing). The summary says which."},
+    {.path = "model.director_hourglass",
+     .kind = ValueKind::automatic_boolean,
+     .presence = Presence::defaulted,
+     .default_value = "\"auto\"",
+     .description = "Shear stiffness k_s G h for the part of the director field that is not "
+                    "linear across a stencil (a director checkerboard, which the stencil means "
+                    "cannot see and only bending, ~h^3, resists); smooth fields are unaffected. "
+                    "`\"auto\"` turns it on when h < dx (the actual spacing), where such "
+                    "directors are otherwise nearly free (cloth). The summary says which."},
     {.path = "time.safety",
      .unit = "-",
      .presence = Presence::defaulted,

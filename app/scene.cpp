@@ -643,6 +643,7 @@ class SceneReader {
             keys_.choice("model.rotations") == 0 ? Rotations::small : Rotations::finite;
         scene.theta_max = keys_.number("model.theta_max");
         scene.rotary_inertia_scaling = keys_.automatic_boolean("model.rotary_inertia_scaling");
+        scene.director_hourglass = keys_.automatic_boolean("model.director_hourglass");
     }
 
     void read_stepping(Scene& scene) {

@@ -303,6 +303,9 @@ Setup build_setup(const Scene& scene) {
     // "auto": scaled exactly when rotation would otherwise limit the step (h < dx).
     settings.rotary_inertia_scaling =
         scene.rotary_inertia_scaling.value_or(scene.thickness < geometry.spacing);
+    // "auto": on exactly when bending, ~h^3, is too weak to hold the director checkerboard.
+    settings.director_hourglass =
+        scene.director_hourglass.value_or(scene.thickness < geometry.spacing);
     settings.support = supports(select, scene);
     settings.loads = loads(select, scene);
     apply_partial_and_prescribed(select, scene, settings);

@@ -32,6 +32,7 @@ RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& fac
     summary.rotations = model.rotations == Rotations::small ? "small" : "finite";
     summary.rotary_inertia_scaling = model.rotary_inertia_scaled;
     summary.rotary_inertia_reason = rotary_inertia_reason(scene, model);
+    summary.director_hourglass = model.director_hourglass;
     summary.threads = facts.threads;
     summary.duration = facts.end_time;
     summary.time_reached = run.state().time;
@@ -79,7 +80,7 @@ std::string summary_text(const RunSummary& s) {
             std::to_string(s.slaves) + cells + ", spacing " + format_number(s.spacing) + " m" +
             requested + ", " + s.rotations + " rotations, rotary inertia " +
             (s.rotary_inertia_scaling ? "scaled" : "not scaled") + " (" + s.rotary_inertia_reason +
-            ")\n";
+            ")" + (s.director_hourglass ? ", director hourglass control" : "") + "\n";
     text += "  steps " + std::to_string(s.steps) + ", dt " + format_number(s.dt) + " s (" +
             format_number(s.safety) + " x stable " + format_number(s.dt_stable) + " s), t " +
             format_number(s.time_reached) +

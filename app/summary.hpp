@@ -43,6 +43,7 @@ struct RunSummary {
     std::string rotations;
     bool rotary_inertia_scaling = false;
     std::string rotary_inertia_reason; // "auto: h < spacing", "set in the scene", ...
+    bool director_hourglass = false;
     int threads = 1;
     double duration = 0.0;     // requested end time (s)
     double time_reached = 0.0; // s

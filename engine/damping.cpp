@@ -87,6 +87,10 @@ void viscous_slave_pass(const Model& model, State& state, double dt) {
         for (int k = 0; k < 2; ++k)
             r.q[k] += viscous.q[k];
         kernel::write_slave_work(area, r, q, ds, length, &state.slave_work[15 * s]);
+        if (model.director_hourglass)
+            kernel::add_director_hourglass(model, q, state.director, s,
+                                           state.slave_energy[3 * s + 1], &state.slave_work[15 * s],
+                                           state.entry_director_work.data());
     }
     double work = 0.0; // serial sum in slave order: identical for any thread count
     for (int s = 0; s < model.slaves; ++s)

@@ -25,11 +25,15 @@ void slave_pass(const Model& model, State& state) {
         const double area = model.slave_area[s];
         work_densities(r, m, 0.5 * area, &state.slave_energy[3 * s]);
         write_slave_work(area, r, q, ds, length, &state.slave_work[15 * s]);
+        if (model.director_hourglass)
+            add_director_hourglass(model, q, state.director, s, state.slave_energy[3 * s + 1],
+                                   &state.slave_work[15 * s], state.entry_director_work.data());
     }
 }
 
 void gather_pass(const Model& model, State& state, double kick_dt) {
     const bool small = model.rotations == Rotations::small;
+    const bool hourglass = model.director_hourglass;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < model.masters; ++i) {
         double f[3] = {0, 0, 0}, g[3] = {0, 0, 0};
@@ -41,6 +45,9 @@ void gather_pass(const Model& model, State& state, double kick_dt) {
                 f[c] -= b1 * w[c] + b2 * w[3 + c];
                 g[c] -= b1 * w[6 + c] + b2 * w[9 + c] + w[12 + c];
             }
+            if (hourglass)
+                for (int c = 0; c < 3; ++c)
+                    g[c] -= state.entry_director_work[3 * e + c];
         }
         for (int c = 0; c < 3; ++c) {
             state.force[3 * i + c] = f[c];

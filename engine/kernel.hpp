@@ -16,6 +16,7 @@ namespace hmps::kernel {
 // from any positions and directors (3 per master).
 struct SlaveGradients {
     double g1[3], g2[3], h1[3], h2[3], director_sum[3];
+    double director_mean[3]; // director_sum / n, only with director hourglass control
 };
 
 inline SlaveGradients gradients(const Model& model, const std::vector<double>& position,
@@ -40,6 +41,11 @@ inline SlaveGradients gradients(const Model& model, const std::vector<double>& p
             q.h2[k] += b2 * d[k];
             q.director_sum[k] += d[k];
         }
+    }
+    if (model.director_hourglass) {
+        const double weight = 1.0 / (end - begin);
+        for (int k = 0; k < 3; ++k)
+            q.director_mean[k] = weight * q.director_sum[k];
     }
     return q;
 }
@@ -132,6 +138,52 @@ inline void write_slave_work(double area, const Resultants& r, const SlaveGradie
     const double scale = area / length;
     for (int k = 0; k < 3; ++k)
         w[12 + k] = scale * (qv[k] - along * ds[k]);
+}
+
+// Director hourglass control. The slave measures see the stencil directors only through
+// their sum (ds) and their least-squares gradient (H), so a director field that is not linear
+// across a stencil goes unseen except for what leaks into H. On the bond-midpoint lattice the
+// checkerboard tilt d_j = cos(phi) n + (-1)^j sin(phi) t sums to cos(phi) n over every stencil:
+// no shear strain at any phi, only bending, which scales as h^3. With h << dx (cloth) it is
+// nearly a mechanism; the directors of a sheet hung from a point fan out in it, so that
+// |sum_j d_j| / n falls (to 0.33 when cloth_hang broke down at 0.9 x the stable step, 0.15 at
+// 0.25 x) and the director stiffness, which normalizing ds divides by |sum_j d_j|^2, outgrows
+// the step. A transverse shear strain is what a Reissner-Mindlin shell pays for such a tilt,
+// so the unseen part pays it: the residual r_j = d_j - mean_k d_k - H X_j of the linear fit,
+// whose shear strains G^T r_j (relative to the reference ones) cost k_s G h a_s / n each, as
+// if the slave's area were shared by its n masters. For director fields linear over the
+// stencil, rigid motion and constant-curvature bending included, r_j vanishes (it is third
+// order in dx for a bent plate), so smooth deformations are unchanged.
+
+// r_j of stencil entry e of slave s (q its gradients from the same directors).
+inline void hourglass_director(const Model& model, const SlaveGradients& q,
+                               const std::vector<double>& director, int e, double r[3]) {
+    const double* X = &model.stencil_position[2 * e];
+    const double* d = &director[3 * model.stencil_master[e]];
+    for (int k = 0; k < 3; ++k)
+        r[k] = d[k] - q.director_mean[k] - X[0] * q.h1[k] - X[1] * q.h2[k];
+}
+
+// Adds slave s's hourglass energy to energy, a_s dW/dg_a to w[0..5] and, per stencil entry,
+// dU/dd_j = c G e_j (e_j its strain, c = k_s G h a_s / n; the residual map is a projection,
+// so no other entry's strain enters) to entry_work.
+inline void add_director_hourglass(const Model& model, const SlaveGradients& q,
+                                   const std::vector<double>& director, int s, double& energy,
+                                   double* w, double* entry_work) {
+    const int begin = model.stencil_offset[s], end = model.stencil_offset[s + 1];
+    const double c = model.shear_stiffness * model.slave_area[s] / (end - begin);
+    for (int e = begin; e < end; ++e) {
+        double r[3];
+        hourglass_director(model, q, director, e, r);
+        const double e1 = vec3::dot(q.g1, r) - model.hourglass_shear0[2 * e];
+        const double e2 = vec3::dot(q.g2, r) - model.hourglass_shear0[2 * e + 1];
+        energy += 0.5 * c * (e1 * e1 + e2 * e2);
+        for (int k = 0; k < 3; ++k) {
+            w[k] += c * e1 * r[k];
+            w[3 + k] += c * e2 * r[k];
+            entry_work[3 * e + k] = c * (e1 * q.g1[k] + e2 * q.g2[k]);
+        }
+    }
 }
 
 // For every slave: energies into state.slave_energy and a_s dW/d(g1, g2, h1, h2) plus the

@@ -1,5 +1,6 @@
 #include "model.hpp"
 
+#include "kernel.hpp"
 #include "vec3.hpp"
 
 #include <Eigen/Dense>
@@ -146,6 +147,7 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
     m.spacing = g.spacing;
     m.material = s.material;
     m.rotary_inertia_scaled = s.rotary_inertia_scaling;
+    m.director_hourglass = s.director_hourglass;
     m.small_rotation_bound = s.small_rotation_bound;
 
     const double E = s.material.young, nu = s.material.poisson, h = s.thickness;
@@ -234,6 +236,8 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
             const Eigen::Vector3d D(&m.reference_director[3 * master]);
             m.stencil_master.push_back(master);
             m.stencil_weight.insert(m.stencil_weight.end(), {B[0], B[1]});
+            if (s.director_hourglass)
+                m.stencil_position.insert(m.stencil_position.end(), {offsets[j][0], offsets[j][1]});
             G0 += points[j].position * B.transpose();
             H0 += D * B.transpose();
             shift +=
@@ -273,6 +277,21 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
             m.surface_triangles.insert(
                 m.surface_triangles.end(),
                 {g.face_vertex[first], g.face_vertex[c], g.face_vertex[c + 1]});
+    }
+    if (m.director_hourglass) {
+        // The reference strains by the kernel's own arithmetic, so a shell at rest is free of
+        // hourglass strain and force to the bit.
+        m.hourglass_shear0.assign(2 * entries, 0.0);
+        for (int s_index = 0; s_index < m.slaves; ++s_index) {
+            const kernel::SlaveGradients q =
+                kernel::gradients(m, m.reference_position, m.reference_director, s_index);
+            for (int e = m.stencil_offset[s_index]; e < m.stencil_offset[s_index + 1]; ++e) {
+                double r[3];
+                kernel::hourglass_director(m, q, m.reference_director, e, r);
+                m.hourglass_shear0[2 * e] = vec3::dot(q.g1, r);
+                m.hourglass_shear0[2 * e + 1] = vec3::dot(q.g2, r);
+            }
+        }
     }
     for (const LoadSpec& spec : s.loads)
         m.loads.push_back(make_load(m, spec));

@@ -29,6 +29,9 @@ struct ModelSettings {
     Rotations rotations = Rotations::small;
     // I' = rho A max(h^3/12, h dx^2/12) (FORMULATION.md §6) instead of rho A h^3/12.
     bool rotary_inertia_scaling = false;
+    // Shear stiffness for the director checkerboard the stencil means cannot see (kernel.hpp,
+    // director_hourglass): needed when h < dx, where bending alone leaves it nearly free.
+    bool director_hourglass = false;
     double small_rotation_bound = 0.3; // rad: largest |theta| the small model accepts
     std::vector<Support> support;      // per master; empty means all free
     std::vector<LoadSpec> loads;
@@ -46,6 +49,7 @@ struct Model {
     double thickness = 0.0, spacing = 0.0;
     Material material;
     bool rotary_inertia_scaled = false;
+    bool director_hourglass = false;
     double small_rotation_bound = 0.3;
 
     // Stiffness per unit reference area (FORMULATION.md §4).
@@ -71,6 +75,10 @@ struct Model {
     std::vector<double> shear0;         // 2 per slave: G0^T D_s0
     std::vector<double> curvature0;     // 3 per slave: sym(G0^T H0) as (11, 22, 12)
     std::vector<double> slave_tangent;  // 6 per slave: reference frame t1, t2 of the slave
+    // Only with director_hourglass: X_j, the stencil offsets from their centroid in the slave
+    // frame, and the reference hourglass shear strains (kernel::director_hourglass).
+    std::vector<double> stencil_position; // 2 per entry
+    std::vector<double> hourglass_shear0; // 2 per entry
 
     // Master -> stencil-entry lists, so forces are gathered in a fixed order (no atomics,
     // identical results for any thread count).
