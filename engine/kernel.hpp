@@ -143,7 +143,7 @@ inline void write_slave_work(double area, const Resultants& r, const SlaveGradie
 // Director hourglass control. The slave measures see the stencil directors only through
 // their sum (ds) and their least-squares gradient (H), so a director field that is not linear
 // across a stencil goes unseen except for what leaks into H. On the bond-midpoint lattice the
-// checkerboard tilt d_j = cos(phi) n + (-1)^j sin(phi) t sums to cos(phi) n over every stencil:
+// checkerboard tilt d_j = cos(phi) n + (-1)^(i+j) sin(phi) t sums to cos(phi) n over every stencil:
 // no shear strain at any phi, only bending, which scales as h^3. With h << dx (cloth) it is
 // nearly a mechanism; the directors of a sheet hung from a point fan out in it, so that
 // |sum_j d_j| / n falls (to 0.33 when cloth_hang broke down at 0.9 x the stable step, 0.15 at
@@ -151,9 +151,12 @@ inline void write_slave_work(double area, const Resultants& r, const SlaveGradie
 // the step. A transverse shear strain is what a Reissner-Mindlin shell pays for such a tilt,
 // so the unseen part pays it: the residual r_j = d_j - mean_k d_k - H X_j of the linear fit,
 // whose shear strains G^T r_j (relative to the reference ones) cost k_s G h a_s / n each, as
-// if the slave's area were shared by its n masters. For director fields linear over the
-// stencil, rigid motion and constant-curvature bending included, r_j vanishes (it is third
-// order in dx for a bent plate), so smooth deformations are unchanged.
+// if the slave's area were shared by its n masters (a smaller share does not do: 0.1 of it
+// and cloth_hang still breaks down, at 0.2 s). For director fields linear over the stencil,
+// rigid motion and uniform bending (third order in dx / R) included, r_j vanishes; curvature
+// that varies along the shell leaves a second-order residual, which converges away (the Sze
+// strip, h = 0.1 m: 2.5 % of the bending energy and tip deflection -1.2 % at dx = 0.5 m,
+// -0.1 % at dx = 0.25 m).
 
 // r_j of stencil entry e of slave s (q its gradients from the same directors).
 inline void hourglass_director(const Model& model, const SlaveGradients& q,

@@ -30,7 +30,8 @@ struct State {
     double viscous_work = 0.0;        // J, sum of slave_dissipation of the last step
     std::vector<double> slave_energy; // 3 per slave: membrane, shear, bending (J)
     std::vector<double> slave_work;   // 15 per slave: dU/d(g1, g2, h1, h2) and director term
-    std::vector<double> entry_director_work; // 3 per stencil entry, only with director_hourglass
+    // Only with director_hourglass: its dU/dd_j per stencil entry (3 each), gathered per master.
+    std::vector<double> entry_director_work;
 
     // Contact (engine/contact.hpp), allocated only when the model has obstacles or
     // self-contact: penalty energy per master, obstacle normal force per master (for

@@ -48,6 +48,7 @@ struct PlateSpec {
     Rotations rotations = Rotations::small;
     bool periodic = false;
     bool clamp_x_min = false;
+    bool director_hourglass = false;
 };
 
 inline Model plate_model(const PlateSpec& p) {
@@ -57,6 +58,7 @@ inline Model plate_model(const PlateSpec& p) {
     settings.thickness = p.thickness;
     settings.material = p.material;
     settings.rotations = p.rotations;
+    settings.director_hourglass = p.director_hourglass;
     if (p.clamp_x_min) {
         settings.support.assign(geometry.masters(), Support::free);
         for (int i : select_edge(geometry, Edge::x_min))

@@ -163,3 +163,104 @@ TEST_CASE("a rigid rotation by a large angle leaves U unchanged (finite model)",
     set_rigid_rotation(model, deformed, axis, 2.6, center);
     CHECK(energies(model, deformed).strain() == Approx(before).epsilon(1e-10));
 }
+
+namespace {
+
+// A thin plate (h < dx, where scenes turn the director hourglass control on).
+PlateSpec thin_plate(bool hourglass, Rotations rotations = Rotations::finite) {
+    PlateSpec spec;
+    spec.size_x = 0.5, spec.size_y = 0.375, spec.thickness = 0.01, spec.rotations = rotations;
+    spec.director_hourglass = hourglass;
+    return spec;
+}
+
+// The director checkerboard d = cos(phi) D + (-1)^(i+j) sin(phi) x on a flat plate at rest.
+State checkerboard_state(const Model& model, double phi) {
+    State state = make_rest_state(model);
+    for (int i = 0; i < model.masters; ++i) {
+        const double* X = &model.reference_position[3 * i];
+        const long long parity =
+            std::llround(X[0] / model.spacing) + std::llround(X[1] / model.spacing);
+        const double sign = parity % 2 == 0 ? 1.0 : -1.0;
+        state.director[3 * i] = sign * std::sin(phi);
+        state.director[3 * i + 1] = 0.0;
+        state.director[3 * i + 2] = std::cos(phi);
+    }
+    compute_forces(model, state);
+    return state;
+}
+
+} // namespace
+
+TEST_CASE("with director hourglass control forces are still the exact gradients of U",
+          "[forces][hourglass]") {
+    for (Rotations rotations : {Rotations::small, Rotations::finite}) {
+        PlateSpec spec = thin_plate(true, rotations);
+        spec.clamp_x_min = true;
+        const Model model = plate_model(spec);
+        for (std::uint64_t seed : {1u, 2u}) {
+            const GradientError e = gradient_error(model, perturbed_state(model, seed));
+            INFO("rotations " << (rotations == Rotations::small ? "small" : "finite") << " seed "
+                              << seed);
+            CHECK(e.position < 1e-6);
+            CHECK(e.director < 1e-6);
+        }
+    }
+}
+
+TEST_CASE("the director checkerboard costs shear energy only with hourglass control",
+          "[forces][hourglass]") {
+    // Every bond-midpoint stencil sums the checkerboard to cos(phi) D: without the control it
+    // has no shear strain anywhere and only bending, ~h^3, resists it. With it, it costs shear
+    // energy close to a Reissner-Mindlin shell's for a tilt phi, k_s G h sin(phi)^2 / 2 per
+    // area (the share of the pattern that is linear over a stencil stays with bending).
+    const double phi = 0.2;
+    const Model bare = plate_model(thin_plate(false));
+    const Model controlled = plate_model(thin_plate(true));
+    const double tilt_energy =
+        0.5 * bare.shear_stiffness * std::sin(phi) * std::sin(phi) * bare.total_area();
+    const Energies without = energies(bare, checkerboard_state(bare, phi));
+    const Energies with = energies(controlled, checkerboard_state(controlled, phi));
+    CHECK(without.shear < 1e-12 * tilt_energy);
+    CHECK(without.bending < 0.01 * tilt_energy);
+    CHECK(with.shear > 0.8 * tilt_energy); // measured: 0.92
+    CHECK(with.shear < tilt_energy);
+    CHECK(with.bending == Approx(without.bending).epsilon(1e-12));
+    CHECK(with.membrane == Approx(without.membrane).margin(1e-30));
+}
+
+TEST_CASE("hourglass control leaves rest, rigid motion and uniform bending alone",
+          "[forces][hourglass][objectivity]") {
+    const Model model = plate_model(thin_plate(true));
+    const Model bare = plate_model(thin_plate(false));
+    State rest = make_rest_state(model);
+    CHECK(energies(model, rest).strain() == 0.0);
+    for (double g : rest.director_force)
+        CHECK(g == 0.0);
+
+    const double axis[3] = {0.3, -0.7, 0.65}, center[3] = {0.2, 0.1, -0.3};
+    State deformed = perturbed_state(model, 5);
+    const double before = energies(model, deformed).strain();
+    set_rigid_rotation(model, deformed, axis, 2.6, center);
+    CHECK(energies(model, deformed).strain() == Approx(before).epsilon(1e-10));
+
+    // Rolled onto a cylinder of radius R with directors on its normals: linear in X over
+    // every stencil but for O((dx/R)^3), so the control adds next to nothing to the bending.
+    const double R = 0.5;
+    auto rolled = [&](const Model& m) {
+        State state = make_rest_state(m);
+        for (int i = 0; i < m.masters; ++i) {
+            const double* X = &m.reference_position[3 * i];
+            const double angle = X[0] / R;
+            state.position[3 * i] = R * std::sin(angle);
+            state.position[3 * i + 2] = R * (1.0 - std::cos(angle));
+            state.director[3 * i] = -std::sin(angle);
+            state.director[3 * i + 2] = std::cos(angle);
+        }
+        compute_forces(m, state);
+        return energies(m, state);
+    };
+    const Energies with = rolled(model), without = rolled(bare);
+    CHECK(without.bending > 0.0);
+    CHECK(with.shear - without.shear < 1e-6 * without.bending);
+}

@@ -395,6 +395,47 @@ acceleration = [0.0, 0.0, -9.81]
     CHECK_THROWS_WITH(run.advance_to(0.05), Contains("time.safety (now 1.5)"));
 }
 
+TEST_CASE("a thin sheet hung from two corners swings with balanced energy", "[run][hourglass]") {
+    // cloth_hang in small: 0.3 mm cotton, 21 x 21 masters, pinned at two corners. Without the
+    // director hourglass control its directors fan out in the checkerboard next to the pins
+    // and the leapfrog breaks down at t = 0.088 s (energy drift 9.7 %).
+    const SceneFiles files(R"(
+[shell]
+size = [0.5, 0.5]
+spacing = 0.025
+thickness = 3.0e-4
+[material]
+young = 0.8e6
+poisson = 0.24
+density = 470.0
+[[load]]
+type = "gravity"
+acceleration = [0.0, 0.0, -9.81]
+[[constraint]]
+type = "pin"
+at = [0.0, 0.5]
+[[constraint]]
+type = "pin"
+at = [0.5, 0.5]
+)");
+    const auto run_for = [&](const std::vector<std::string>& overrides) {
+        const Scene scene = load_scene(files.path, overrides);
+        Setup setup = build_setup(scene);
+        RunSettings settings = settings_for(setup, 0.01);
+        settings.safety = scene.safety;
+        return Run(std::move(setup.model), std::move(setup.state), std::move(setup.probes),
+                   settings);
+    };
+    Run run = run_for({});
+    CHECK(run.model().director_hourglass); // "auto": h < dx
+    run.advance_to(0.4);
+    CHECK(run.max_energy_error() < 1e-3); // measured: 2.9e-5
+    CHECK(run.state().external_work > 0.01);
+
+    Run uncontrolled = run_for({"model.director_hourglass=false"});
+    CHECK_THROWS_WITH(uncontrolled.advance_to(0.4), Contains("energy balance drifted"));
+}
+
 TEST_CASE("a static solve of a thick cantilever matches Timoshenko beam theory", "[run][static]") {
     // Clamped at x = 0, a line load q along the free edge: P = q W at the tip of a beam of
     // length L, depth h, width W, nu = 0 (no plate effect): w = P L^3/(3EI) + P L/(k G A).
