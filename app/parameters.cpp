@@ -247,12 +247,14 @@ const KeySpec scene_keys[] = {
     {.path = "model.director_hourglass",
      .kind = ValueKind::automatic_boolean,
      .presence = Presence::defaulted,
-     .default_value = "\"auto\"",
+     .default_value = "false",
      .description = "Shear stiffness k_s G h for the part of the director field that is not "
                     "linear across a stencil (a director checkerboard, which the stencil means "
-                    "cannot see and only bending, ~h^3, resists); smooth fields are unaffected. "
-                    "`\"auto\"` turns it on when h < dx (the actual spacing), where such "
-                    "directors are otherwise nearly free (cloth). The summary says which."},
+                    "cannot see and only bending, ~h^3, resists). A thin sheet (h < dx) held "
+                    "at points needs it (scenes/cloth_hang.toml); it is off by default because "
+                    "curvature that varies on the grid scale pays for it too (Sze's strip at "
+                    "h/dx = 0.2: tip -1.8 % instead of -0.6 %). `\"auto\"` turns it on when "
+                    "h < dx (the actual spacing). The summary says when it is on."},
     {.path = "time.safety",
      .unit = "-",
      .presence = Presence::defaulted,

@@ -147,7 +147,7 @@ void Run::check() {
     if (health.trouble == Trouble::not_finite)
         fail("non-finite state at " + master_text(health.master) +
              ": the step is unstable; lower time.safety (now " + format_number(settings_.safety) +
-             ")");
+             ")" + thin_sheet_remedy());
     if (health.trouble == Trouble::rotation_bound)
         fail("|theta| = " + format_number(health.value) + " rad at " + master_text(health.master) +
              " passed the small-rotation model's bound model.theta_max = " +
@@ -171,8 +171,15 @@ void Run::check() {
              " J (the largest of the initial energy and the external and dissipated work; "
              "limit checks.energy_growth = " +
              format_number(settings_.energy_growth) + "), fastest at " + master_text(fastest) +
-             "; lower time.safety (now " + format_number(settings_.safety) + ")");
+             "; lower time.safety (now " + format_number(settings_.safety) + ")" +
+             thin_sheet_remedy());
     }
+}
+
+std::string Run::thin_sheet_remedy() const {
+    if (model_.director_hourglass || !(model_.thickness < model_.spacing)) return {};
+    return ", or, for a sheet thinner than its spacing held at points, set "
+           "model.director_hourglass = true (a director checkerboard that only bending resists)";
 }
 
 std::string Run::master_text(int master) const {

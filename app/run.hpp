@@ -72,6 +72,8 @@ class Run {
     void update_energy_scale(const Energies& e);
     [[noreturn]] void fail(const std::string& what);
     std::string master_text(int master) const;
+    // The advice for a failure of a thin shell without director hourglass control, or "".
+    std::string thin_sheet_remedy() const;
 
     Model model_;
     State state_;

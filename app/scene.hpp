@@ -126,7 +126,7 @@ struct Scene {
     Rotations rotations = Rotations::finite;
     double theta_max = 0.0;                     // rad
     std::optional<bool> rotary_inertia_scaling; // nullopt: "auto" (on when h < spacing)
-    std::optional<bool> director_hourglass;     // nullopt: "auto" (on when h < spacing)
+    std::optional<bool> director_hourglass = false; // nullopt: "auto" (on when h < spacing)
 
     double safety = 0.0;        // fraction of the stable step
     double energy_growth = 0.0; // fraction of the initial total energy

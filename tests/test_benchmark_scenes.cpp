@@ -56,7 +56,7 @@ TEST_CASE("the Sze cantilever reaches the published large-deflection tip displac
           "[benchmarks]") {
     ScratchDirectory directory;
     const CommandResult result = run_hmps({"run", (benchmarks / "sze_cantilever.toml").string(),
-                                           "--set", "shell.spacing=0.25", "--threads", "1",
+                                           "--set", "shell.spacing=0.5", "--threads", "1",
                                            "--quiet", "--out", directory.file("run")});
     INFO(result.err);
     REQUIRE(result.exit_code == 0);
@@ -64,10 +64,8 @@ TEST_CASE("the Sze cantilever reaches the published large-deflection tip displac
     CHECK(summary["static"]["converged"].boolean);
     const std::vector<Json>& u = summary["probes"]["tip"]["displacement"].array;
     REQUIRE(u.size() == 3);
-    // Sze, Liu & Lo (2004) at P = 4: w = 6.698, -u = 3.286; spacing 0.25 gives -0.1 % and -0.1 %.
-    // Not 0.5: h < dx puts the director hourglass control on (model.director_hourglass), and
-    // on a lattice that coarse its share of the bending energy (2.5 %) gives -1.8 % and -3.1 %
-    // (-0.6 % and -1.3 % without it).
+    // Sze, Liu & Lo (2004) at P = 4: w = 6.698, -u = 3.286; spacing 0.5 gives -0.6 % and -1.3 %
+    // (-1.8 % and -3.1 % with model.director_hourglass = true, which is off by default).
     CHECK(u[2].number == Approx(6.698).epsilon(0.02));
     CHECK(-u[0].number == Approx(3.286).epsilon(0.02));
     CHECK(std::abs(u[1].number) < 1e-9);

@@ -426,14 +426,18 @@ at = [0.5, 0.5]
         return Run(std::move(setup.model), std::move(setup.state), std::move(setup.probes),
                    settings);
     };
-    Run run = run_for({});
+    Run run = run_for({"model.director_hourglass=\"auto\""});
     CHECK(run.model().director_hourglass); // "auto": h < dx
     run.advance_to(0.4);
     CHECK(run.max_energy_error() < 1e-3); // measured: 2.9e-5
     CHECK(run.state().external_work > 0.01);
 
-    Run uncontrolled = run_for({"model.director_hourglass=false"});
-    CHECK_THROWS_WITH(uncontrolled.advance_to(0.4), Contains("energy balance drifted"));
+    // Off by default; the failure names the key that would help.
+    Run uncontrolled = run_for({});
+    CHECK_FALSE(uncontrolled.model().director_hourglass);
+    CHECK_THROWS_WITH(uncontrolled.advance_to(0.4),
+                      Contains("energy balance drifted") &&
+                          Contains("model.director_hourglass = true"));
 }
 
 TEST_CASE("a static solve of a thick cantilever matches Timoshenko beam theory", "[run][static]") {
