@@ -1,0 +1,264 @@
+"""Tables and figures of bench/accuracy from its runs' summary.json and timeseries.csv.
+
+    /usr/bin/python3 bench/accuracy_report.py OUT RUNS LONG
+
+RUNS and LONG list one run a line: model safety spacing directory. Writes OUT/accuracy.csv
+(one row per run), OUT/accuracy_fit.csv (Richardson fit per model and safety),
+OUT/energy_long.csv and OUT/figures/accuracy_*.png, and prints the tables.
+"""
+import csv
+import json
+import math
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only, no display
+import matplotlib.pyplot as plt  # noqa: E402
+
+KIRCHHOFF_HALF_PERIOD = 4.485  # s, FORMULATION.md §8: Kirchhoff plate strip
+RM_HALF_PERIOD = 4.822  # s, FORMULATION.md §8: converged Reissner-Mindlin value of this model
+SEED_FIRST_PEAK = 0.0151  # m, FORMULATION.md §8
+MARKERS = {"0.9": "o", "0.5": "s", "0.25": "^"}
+COLOURS = {"small": "tab:blue", "finite": "tab:red"}
+QUANTITIES = (("half_period_s", "half period"), ("first_peak_m", "first tip peak"))
+
+
+def read_list(path):
+    with open(path) as f:
+        return [line.split() for line in f if line.strip()]
+
+
+def load_run(model, safety, spacing, directory):
+    s = json.load(open(f"{directory}/summary.json"))
+    tip = s["probes"]["tip"]
+    if tip["half_period_s"] is None or tip["first_peak"] is None:
+        sys.exit(f"bench/accuracy: {directory}: no half period or first peak (too short a run?)")
+    return {
+        "model": model,
+        "safety": safety,
+        "spacing_m": float(spacing),
+        "spacing_actual_m": s["spacing"],
+        "masters": s["masters"],
+        "steps": s["steps"],
+        "dt_s": s["dt"],
+        "wall_s": s["wall_s"],
+        "master_steps_per_s": s["master_steps_per_s"],
+        "half_period_s": tip["half_period_s"],
+        "first_peak_m": tip["first_peak"]["value"],
+        "energy_rel_error_max": s["energy_rel_error_max"],
+    }
+
+
+def richardson(h, q):
+    """q(h) = q0 + C h^p through three points h[0] > h[1] > h[2]: (q0, C, p), or None.
+
+    p solves (q0 - q1) / (q1 - q2) = (h0^p - h1^p) / (h1^p - h2^p) (bisection: the right side
+    grows with p); None when the differences change sign (non-monotone convergence) or the
+    ratio needs p outside (0.05, 12)."""
+    d01, d12 = q[0] - q[1], q[1] - q[2]
+    if d12 == 0.0 or d01 / d12 <= 0.0:
+        return None
+    ratio = d01 / d12
+
+    def g(p):
+        return (h[0] ** p - h[1] ** p) / (h[1] ** p - h[2] ** p)
+
+    lo, hi = 0.05, 12.0
+    if not g(lo) < ratio < g(hi):
+        return None
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if g(mid) < ratio else (lo, mid)
+    p = 0.5 * (lo + hi)
+    c = d12 / (h[1] ** p - h[2] ** p)
+    return q[2] - c * h[2] ** p, c, p
+
+
+def main():
+    out, runs_path, long_path = sys.argv[1:]
+    runs = [load_run(*entry) for entry in read_list(runs_path)]
+    series = {}
+    for r in runs:
+        series.setdefault((r["model"], r["safety"]), []).append(r)
+    for rs in series.values():
+        rs.sort(key=lambda r: -r["spacing_actual_m"])
+
+    # Richardson on the three finest spacings of each series; the errors of its runs are
+    # relative to the extrapolated q0 (to the finest run when there is no fit).
+    fits = []
+    for (model, safety), rs in series.items():
+        fit = {"model": model, "safety": safety, "points": len(rs)}
+        finest = rs[-3:]
+        fit["spacings_m"] = " ".join(f"{r['spacing_actual_m']:.4g}" for r in finest)
+        for key, _ in QUANTITIES:
+            result = None
+            if len(finest) == 3:
+                result = richardson([r["spacing_actual_m"] for r in finest], [r[key] for r in finest])
+            if result:
+                q0, c, p = result
+                fit[key + "_q0"], fit[key + "_C"], fit[key + "_p"] = q0, c, p
+            else:
+                fit[key + "_q0"], fit[key + "_C"], fit[key + "_p"] = rs[-1][key], math.nan, math.nan
+            for r in rs:
+                r[key + "_error_rel"] = (r[key] - fit[key + "_q0"]) / fit[key + "_q0"]
+        # Energy error -> 0: its order from the two finest spacings.
+        if len(rs) >= 2:
+            a, b = rs[-2], rs[-1]
+            fit["energy_p"] = math.log(a["energy_rel_error_max"] / b["energy_rel_error_max"]) / math.log(
+                a["spacing_actual_m"] / b["spacing_actual_m"])
+        else:
+            fit["energy_p"] = math.nan
+        fits.append(fit)
+
+    run_columns = ["model", "safety", "spacing_m", "spacing_actual_m", "masters", "steps", "dt_s", "wall_s",
+                   "master_steps_per_s", "half_period_s", "half_period_s_error_rel", "first_peak_m",
+                   "first_peak_m_error_rel", "energy_rel_error_max"]
+    with open(f"{out}/accuracy.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(run_columns)
+        for r in runs:
+            w.writerow([r[c] if isinstance(r[c], str) else f"{r[c]:.7g}" for c in run_columns])
+    fit_columns = ["model", "safety", "points", "spacings_m", "half_period_s_q0", "half_period_s_p",
+                   "half_period_s_C", "first_peak_m_q0", "first_peak_m_p", "first_peak_m_C", "energy_p"]
+    with open(f"{out}/accuracy_fit.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(fit_columns)
+        for fit in fits:
+            w.writerow([fit[c] if isinstance(fit[c], (str, int)) else f"{fit[c]:.7g}" for c in fit_columns])
+
+    print("\nRuns (one thread each; errors relative to the series' Richardson value q0):")
+    print(f"{'model':6} {'safety':>6} {'dx':>7} {'masters':>7} {'steps':>6} {'dt_s':>9} {'wall_s':>8} "
+          f"{'Mmst/s':>7} {'half_per_s':>10} {'err%':>8} {'peak_m':>9} {'err%':>8} {'energy_err':>10}")
+    for r in runs:
+        print(f"{r['model']:6} {r['safety']:>6} {r['spacing_actual_m']:7.4f} {r['masters']:7d} {r['steps']:6d} "
+              f"{r['dt_s']:9.3e} {r['wall_s']:8.2f} {r['master_steps_per_s'] / 1e6:7.2f} "
+              f"{r['half_period_s']:10.5f} {100 * r['half_period_s_error_rel']:+8.4f} "
+              f"{r['first_peak_m']:9.6f} {100 * r['first_peak_m_error_rel']:+8.4f} {r['energy_rel_error_max']:10.3e}")
+    print("\nRichardson q(dx) = q0 + C dx^p on the three finest spacings of each series "
+          "(p = nan: no fit, q0 = finest run):")
+    print(f"{'model':6} {'safety':>6} {'spacings':>20} {'half_period_q0':>14} {'p':>6} "
+          f"{'peak_q0_m':>10} {'p':>6} {'energy p':>8}")
+    for fit in fits:
+        print(f"{fit['model']:6} {fit['safety']:>6} {fit['spacings_m']:>20} {fit['half_period_s_q0']:14.5f} "
+              f"{fit['half_period_s_p']:6.2f} {fit['first_peak_m_q0']:10.6f} {fit['first_peak_m_p']:6.2f} "
+              f"{fit['energy_p']:8.2f}")
+    print(f"\nFor comparison: Kirchhoff plate strip {KIRCHHOFF_HALF_PERIOD} s, FORMULATION's converged "
+          f"Reissner-Mindlin {RM_HALF_PERIOD} s, seed first peak {SEED_FIRST_PEAK} m")
+    missing = [f"{m} {s}" for (m, s), rs in series.items() if len(rs) < max(len(x) for x in series.values())]
+    if missing:
+        print("Series with fewer spacings than the others (their fit uses their own three finest): "
+              + ", ".join(missing))
+
+    fig_dir = f"{out}/figures"
+    label = {k: f"{k[0]}, safety {k[1]}" for k in series}
+
+    # Fig. 6: first tip peak against spacing.
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for key, rs in series.items():
+        ax.plot([r["spacing_actual_m"] for r in rs], [1e3 * r["first_peak_m"] for r in rs],
+                marker=MARKERS.get(key[1], "x"), color=COLOURS[key[0]], label=label[key], alpha=0.8)
+    ax.axhline(1e3 * SEED_FIRST_PEAK, color="grey", ls=":", label=f"seed's value {1e3 * SEED_FIRST_PEAK} mm")
+    ax.set_xscale("log")
+    ax.set_xlabel("master spacing dx (m)")
+    ax.set_ylabel("first tip peak u_z (mm)")
+    ax.set_title("Cantilever: amplitude against spacing (seed's Fig. 6)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(f"{fig_dir}/accuracy_amplitude.png", dpi=120)
+    plt.close(fig)
+
+    # Fig. 7: half period against spacing, with the Kirchhoff and Reissner-Mindlin values; the
+    # right panel zooms on the convergence.
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    for ax in axes:
+        for key, rs in series.items():
+            ax.plot([r["spacing_actual_m"] for r in rs], [r["half_period_s"] for r in rs],
+                    marker=MARKERS.get(key[1], "x"), color=COLOURS[key[0]], label=label[key], alpha=0.8)
+        ax.axhline(RM_HALF_PERIOD, color="black", ls="--", label=f"Reissner-Mindlin, converged {RM_HALF_PERIOD} s")
+        ax.set_xscale("log")
+        ax.set_xlabel("master spacing dx (m)")
+        ax.set_ylabel("half period of the tip (s)")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].axhline(KIRCHHOFF_HALF_PERIOD, color="grey", ls=":", label=f"Kirchhoff plate strip {KIRCHHOFF_HALF_PERIOD} s")
+    axes[0].set_title("Half period against spacing (seed's Fig. 7)")
+    axes[1].set_title("zoom; dotted: Richardson values q0")
+    for fit in fits:
+        axes[1].axhline(fit["half_period_s_q0"], color=COLOURS[fit["model"]], ls=":", lw=0.8)
+    axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(f"{fig_dir}/accuracy_half_period.png", dpi=120)
+    plt.close(fig)
+
+    # Fig. 8: total energy over the long runs: top the energies of the first model's run in
+    # joules (kinetic and strain exchange, the total stays), bottom the total's relative change.
+    long_rows = []
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
+    styles = {"small": dict(lw=1.4, ls="-"), "finite": dict(lw=0.7, ls="--")}
+    for k, (model, safety, spacing, directory) in enumerate(read_list(long_path)):
+        with open(f"{directory}/timeseries.csv") as f:
+            rows = list(csv.DictReader(f))
+        s = json.load(open(f"{directory}/summary.json"))
+        t = [float(r["time"]) for r in rows]
+        total = [float(r["total"]) for r in rows]
+        kinetic = [float(r["kinetic_translational"]) + float(r["kinetic_rotational"]) for r in rows]
+        strain = [float(r["membrane"]) + float(r["shear"]) + float(r["bending"]) for r in rows]
+        rel = [(e - total[0]) / total[0] for e in total]
+        periods = t[-1] / (2 * s["probes"]["tip"]["half_period_s"])
+        name = f"{model}, dx {s['spacing']:.3g} m, safety {safety}"
+        if k == 0:
+            top.plot(t, kinetic, color="tab:green", lw=0.4, label=f"kinetic ({name})")
+            top.plot(t, strain, color="tab:orange", lw=0.4, label=f"strain ({name})")
+        top.plot(t, total, color=COLOURS[model], label=f"total ({name})", **styles.get(model, {}))
+        bottom.plot(t, rel, color=COLOURS[model], label=f"{name} ({periods:.0f} periods)",
+                    **styles.get(model, {}))
+        long_rows += [(model, safety, s["spacing"], r["time"], r["total"], f"{ke:.9g}", f"{se:.9g}", f"{x:.6e}")
+                      for r, ke, se, x in zip(rows, kinetic, strain, rel)]
+        # Trend: least-squares slope of the relative change over the run, per 100 s.
+        mt, me = sum(t) / len(t), sum(rel) / len(rel)
+        slope = sum((a - mt) * (b - me) for a, b in zip(t, rel)) / sum((a - mt) ** 2 for a in t)
+        half = len(rel) // 2
+        print(f"long run {model} dx {s['spacing']:.4g} safety {safety}: {t[-1]:.0f} s = {periods:.1f} periods, "
+              f"max |E - E0|/E0 {max(abs(x) for x in rel):.3e} (first half {max(abs(x) for x in rel[:half]):.3e}, "
+              f"second half {max(abs(x) for x in rel[half:]):.3e}), trend {slope * 100:+.2e} per 100 s, "
+              f"wall {s['wall_s']:.1f} s")
+    top.set_ylabel("energy (J)")
+    top.set_title("Energy over a long run (seed's Fig. 8)")
+    top.grid(True, alpha=0.3)
+    top.legend(fontsize=7, loc="center right")
+    bottom.set_xlabel("time (s)")
+    bottom.set_ylabel("(E_total - E_0) / E_0")
+    bottom.grid(True, alpha=0.3)
+    bottom.legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(f"{fig_dir}/accuracy_energy_long.png", dpi=120)
+    plt.close(fig)
+    with open(f"{out}/energy_long.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["model", "safety", "spacing_actual_m", "time", "total", "kinetic", "strain", "rel_error"])
+        w.writerows(long_rows)
+
+    # Pareto: error against wall time, one marker per run.
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    for ax, (key, name) in zip(axes, QUANTITIES):
+        for (model, safety), rs in series.items():
+            ax.scatter([r["wall_s"] for r in rs], [max(abs(r[key + "_error_rel"]), 1e-9) for r in rs],
+                       marker=MARKERS.get(safety, "x"), color=COLOURS[model], label=f"{model}, safety {safety}",
+                       alpha=0.8)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("wall time, one thread (s)")
+        ax.set_ylabel(f"|relative error| of the {name}")
+        ax.set_title(f"{name}: error against cost")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle("Error relative to each series' Richardson value, per run (cantilever, 10 s)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(f"{fig_dir}/accuracy_pareto.png", dpi=120)
+    plt.close(fig)
+    print(f"wrote {out}/accuracy.csv, {out}/accuracy_fit.csv, {out}/energy_long.csv, {fig_dir}/accuracy_*.png")
+
+
+if __name__ == "__main__":
+    main()
