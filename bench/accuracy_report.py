@@ -21,6 +21,8 @@ RM_HALF_PERIOD = 4.822  # s, FORMULATION.md §8: converged Reissner-Mindlin valu
 SEED_FIRST_PEAK = 0.0151  # m, FORMULATION.md §8
 MARKERS = {"0.9": "o", "0.5": "s", "0.25": "^"}
 COLOURS = {"small": "tab:blue", "finite": "tab:red"}
+# small and finite coincide at this amplitude: finite is drawn dashed with open markers on top.
+LINE = {"small": dict(ls="-", lw=1.6), "finite": dict(ls="--", lw=1.0, markerfacecolor="none")}
 QUANTITIES = (("half_period_s", "half period"), ("first_peak_m", "first tip peak"))
 
 
@@ -29,11 +31,32 @@ def read_list(path):
         return [line.split() for line in f if line.strip()]
 
 
+def first_swing_peak(directory):
+    """Largest tip u_z before its first zero crossing: the vertex of the parabola through the
+    largest timeseries sample and its neighbours. (The summary's first_peak is the first
+    extremum, which a small high-frequency ripple on the rising flank can make an early,
+    lower local maximum.)"""
+    with open(f"{directory}/timeseries.csv") as f:
+        rows = list(csv.DictReader(f))
+    t = [float(r["time"]) for r in rows]
+    u = [float(r["tip_uz"]) for r in rows]
+    end = next((i for i in range(1, len(u)) if u[i] < 0.0), None)
+    if end is None:
+        sys.exit(f"bench/accuracy: {directory}: the tip never crosses zero (too short a run?)")
+    i = max(range(1, end), key=lambda k: u[k])
+    (t0, t1, t2), (u0, u1, u2) = t[i - 1:i + 2], u[i - 1:i + 2]
+    s01, s12 = (u1 - u0) / (t1 - t0), (u2 - u1) / (t2 - t1)
+    curvature = (s12 - s01) / (t2 - t0)
+    vertex = 0.5 * (t0 + t1) - s01 / (2.0 * curvature)
+    return u1 + s01 * (vertex - t1) + curvature * (vertex - t0) * (vertex - t1), vertex
+
+
 def load_run(model, safety, spacing, directory):
     s = json.load(open(f"{directory}/summary.json"))
     tip = s["probes"]["tip"]
     if tip["half_period_s"] is None or tip["first_peak"] is None:
         sys.exit(f"bench/accuracy: {directory}: no half period or first peak (too short a run?)")
+    peak, peak_time = first_swing_peak(directory)
     return {
         "model": model,
         "safety": safety,
@@ -45,7 +68,10 @@ def load_run(model, safety, spacing, directory):
         "wall_s": s["wall_s"],
         "master_steps_per_s": s["master_steps_per_s"],
         "half_period_s": tip["half_period_s"],
-        "first_peak_m": tip["first_peak"]["value"],
+        "first_peak_m": peak,
+        "first_peak_time_s": peak_time,
+        "summary_first_extremum_m": tip["first_peak"]["value"],
+        "summary_first_extremum_time_s": tip["first_peak"]["time"],
         "energy_rel_error_max": s["energy_rel_error_max"],
     }
 
@@ -75,6 +101,23 @@ def richardson(h, q):
     return q[2] - c * h[2] ** p, c, p
 
 
+def least_squares(h, q):
+    """q(h) = q0 + C h^p fitted to all points by least squares: (q0, C, p), p on a 0.01 grid in
+    [0.5, 8] (for each p, q0 and C are linear)."""
+    best = None
+    for k in range(50, 801):
+        p = k / 100
+        x = [v ** p for v in h]
+        n, sx, sq = len(x), sum(x), sum(q)
+        sxx, sxq = sum(v * v for v in x), sum(a * b for a, b in zip(x, q))
+        c = (n * sxq - sx * sq) / (n * sxx - sx * sx)
+        q0 = (sq - c * sx) / n
+        residual = sum((q0 + c * a - b) ** 2 for a, b in zip(x, q))
+        if best is None or residual < best[0]:
+            best = (residual, q0, c, p)
+    return best[1:]
+
+
 def main():
     out, runs_path, long_path = sys.argv[1:]
     runs = [load_run(*entry) for entry in read_list(runs_path)]
@@ -83,23 +126,31 @@ def main():
         series.setdefault((r["model"], r["safety"]), []).append(r)
     for rs in series.values():
         rs.sort(key=lambda r: -r["spacing_actual_m"])
+    # small first, so finite (dashed, open markers) is drawn on top; then by falling safety.
+    order = {"small": 0, "finite": 1}
+    series = dict(sorted(series.items(), key=lambda kv: (order[kv[0][0]], -float(kv[0][1]))))
 
-    # Richardson on the three finest spacings of each series; the errors of its runs are
-    # relative to the extrapolated q0 (to the finest run when there is no fit).
+    # Richardson on the three finest spacings of each series; where those do not converge
+    # monotonically (or need p outside [0.5, 8]), a least-squares fit to the four finest. The
+    # errors of the series' runs are relative to the q0 so found.
     fits = []
     for (model, safety), rs in series.items():
         fit = {"model": model, "safety": safety, "points": len(rs)}
-        finest = rs[-3:]
-        fit["spacings_m"] = " ".join(f"{r['spacing_actual_m']:.4g}" for r in finest)
+        fit["spacings_m"] = " ".join(f"{r['spacing_actual_m']:.4g}" for r in rs[-3:])
         for key, _ in QUANTITIES:
-            result = None
-            if len(finest) == 3:
-                result = richardson([r["spacing_actual_m"] for r in finest], [r[key] for r in finest])
+            result, method = None, "richardson3"
+            if len(rs) >= 3:
+                result = richardson([r["spacing_actual_m"] for r in rs[-3:]], [r[key] for r in rs[-3:]])
+            if result is None or not 0.5 <= result[2] <= 8.0:
+                result, method = None, "lsq4"
+                if len(rs) >= 4:
+                    result = least_squares([r["spacing_actual_m"] for r in rs[-4:]], [r[key] for r in rs[-4:]])
             if result:
-                q0, c, p = result
-                fit[key + "_q0"], fit[key + "_C"], fit[key + "_p"] = q0, c, p
+                fit[key + "_q0"], fit[key + "_C"], fit[key + "_p"] = result
             else:
+                method = "finest"
                 fit[key + "_q0"], fit[key + "_C"], fit[key + "_p"] = rs[-1][key], math.nan, math.nan
+            fit[key + "_method"] = method
             for r in rs:
                 r[key + "_error_rel"] = (r[key] - fit[key + "_q0"]) / fit[key + "_q0"]
         # Energy error -> 0: its order from the two finest spacings.
@@ -113,14 +164,16 @@ def main():
 
     run_columns = ["model", "safety", "spacing_m", "spacing_actual_m", "masters", "steps", "dt_s", "wall_s",
                    "master_steps_per_s", "half_period_s", "half_period_s_error_rel", "first_peak_m",
-                   "first_peak_m_error_rel", "energy_rel_error_max"]
+                   "first_peak_m_error_rel", "first_peak_time_s", "summary_first_extremum_m",
+                   "summary_first_extremum_time_s", "energy_rel_error_max"]
     with open(f"{out}/accuracy.csv", "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(run_columns)
         for r in runs:
             w.writerow([r[c] if isinstance(r[c], str) else f"{r[c]:.7g}" for c in run_columns])
-    fit_columns = ["model", "safety", "points", "spacings_m", "half_period_s_q0", "half_period_s_p",
-                   "half_period_s_C", "first_peak_m_q0", "first_peak_m_p", "first_peak_m_C", "energy_p"]
+    fit_columns = ["model", "safety", "points", "spacings_m", "half_period_s_method", "half_period_s_q0",
+                   "half_period_s_p", "half_period_s_C", "first_peak_m_method", "first_peak_m_q0", "first_peak_m_p",
+                   "first_peak_m_C", "energy_p"]
     with open(f"{out}/accuracy_fit.csv", "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(fit_columns)
@@ -135,14 +188,15 @@ def main():
               f"{r['dt_s']:9.3e} {r['wall_s']:8.2f} {r['master_steps_per_s'] / 1e6:7.2f} "
               f"{r['half_period_s']:10.5f} {100 * r['half_period_s_error_rel']:+8.4f} "
               f"{r['first_peak_m']:9.6f} {100 * r['first_peak_m_error_rel']:+8.4f} {r['energy_rel_error_max']:10.3e}")
-    print("\nRichardson q(dx) = q0 + C dx^p on the three finest spacings of each series "
-          "(p = nan: no fit, q0 = finest run):")
-    print(f"{'model':6} {'safety':>6} {'spacings':>20} {'half_period_q0':>14} {'p':>6} "
-          f"{'peak_q0_m':>10} {'p':>6} {'energy p':>8}")
+    print("\nConverged values q0 and observed orders p of q(dx) = q0 + C dx^p per series: richardson3 ="
+          " through the three finest spacings (listed); lsq4 = least squares on the four finest, where the"
+          " three finest are not monotone; energy p = order of the largest energy error, two finest spacings:")
+    print(f"{'model':6} {'safety':>6} {'three finest dx':>20} {'half_period_q0':>14} {'p':>6} {'method':>11} "
+          f"{'peak_q0_m':>10} {'p':>6} {'method':>11} {'energy p':>8}")
     for fit in fits:
         print(f"{fit['model']:6} {fit['safety']:>6} {fit['spacings_m']:>20} {fit['half_period_s_q0']:14.5f} "
-              f"{fit['half_period_s_p']:6.2f} {fit['first_peak_m_q0']:10.6f} {fit['first_peak_m_p']:6.2f} "
-              f"{fit['energy_p']:8.2f}")
+              f"{fit['half_period_s_p']:6.2f} {fit['half_period_s_method']:>11} {fit['first_peak_m_q0']:10.6f} "
+              f"{fit['first_peak_m_p']:6.2f} {fit['first_peak_m_method']:>11} {fit['energy_p']:8.2f}")
     print(f"\nFor comparison: Kirchhoff plate strip {KIRCHHOFF_HALF_PERIOD} s, FORMULATION's converged "
           f"Reissner-Mindlin {RM_HALF_PERIOD} s, seed first peak {SEED_FIRST_PEAK} m")
     missing = [f"{m} {s}" for (m, s), rs in series.items() if len(rs) < max(len(x) for x in series.values())]
@@ -157,12 +211,14 @@ def main():
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for key, rs in series.items():
         ax.plot([r["spacing_actual_m"] for r in rs], [1e3 * r["first_peak_m"] for r in rs],
-                marker=MARKERS.get(key[1], "x"), color=COLOURS[key[0]], label=label[key], alpha=0.8)
-    ax.axhline(1e3 * SEED_FIRST_PEAK, color="grey", ls=":", label=f"seed's value {1e3 * SEED_FIRST_PEAK} mm")
+                marker=MARKERS.get(key[1], "x"), color=COLOURS[key[0]], label=label[key], **LINE[key[0]])
+    ax.axhline(1e3 * SEED_FIRST_PEAK, color="grey", ls=":", label=f"seed's value {1e3 * SEED_FIRST_PEAK:.1f} mm")
+    for fit in fits:
+        ax.axhline(1e3 * fit["first_peak_m_q0"], color=COLOURS[fit["model"]], ls=":", lw=0.8)
     ax.set_xscale("log")
     ax.set_xlabel("master spacing dx (m)")
     ax.set_ylabel("first tip peak u_z (mm)")
-    ax.set_title("Cantilever: amplitude against spacing (seed's Fig. 6)")
+    ax.set_title("Cantilever: amplitude against spacing (seed's Fig. 6); dotted: fitted q0")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -175,7 +231,7 @@ def main():
     for ax in axes:
         for key, rs in series.items():
             ax.plot([r["spacing_actual_m"] for r in rs], [r["half_period_s"] for r in rs],
-                    marker=MARKERS.get(key[1], "x"), color=COLOURS[key[0]], label=label[key], alpha=0.8)
+                    marker=MARKERS.get(key[1], "x"), color=COLOURS[key[0]], label=label[key], **LINE[key[0]])
         ax.axhline(RM_HALF_PERIOD, color="black", ls="--", label=f"Reissner-Mindlin, converged {RM_HALF_PERIOD} s")
         ax.set_xscale("log")
         ax.set_xlabel("master spacing dx (m)")
@@ -183,7 +239,7 @@ def main():
         ax.grid(True, which="both", alpha=0.3)
     axes[0].axhline(KIRCHHOFF_HALF_PERIOD, color="grey", ls=":", label=f"Kirchhoff plate strip {KIRCHHOFF_HALF_PERIOD} s")
     axes[0].set_title("Half period against spacing (seed's Fig. 7)")
-    axes[1].set_title("zoom; dotted: Richardson values q0")
+    axes[1].set_title("zoom; dotted: fitted q0 of each series")
     for fit in fits:
         axes[1].axhline(fit["half_period_s_q0"], color=COLOURS[fit["model"]], ls=":", lw=0.8)
     axes[0].legend(fontsize=7)
@@ -244,8 +300,9 @@ def main():
     for ax, (key, name) in zip(axes, QUANTITIES):
         for (model, safety), rs in series.items():
             ax.scatter([r["wall_s"] for r in rs], [max(abs(r[key + "_error_rel"]), 1e-9) for r in rs],
-                       marker=MARKERS.get(safety, "x"), color=COLOURS[model], label=f"{model}, safety {safety}",
-                       alpha=0.8)
+                       marker=MARKERS.get(safety, "x"), label=f"{model}, safety {safety}",
+                       **({"facecolors": "none", "edgecolors": COLOURS[model]} if model == "finite"
+                          else {"color": COLOURS[model]}))
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("wall time, one thread (s)")
@@ -253,7 +310,8 @@ def main():
         ax.set_title(f"{name}: error against cost")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
-    fig.suptitle("Error relative to each series' Richardson value, per run (cantilever, 10 s)", fontsize=10)
+    fig.suptitle("Error relative to each series' converged value q0 (Richardson or fit), one marker per run "
+                 "(cantilever, 10 s simulated, one thread)", fontsize=10)
     fig.tight_layout()
     fig.savefig(f"{fig_dir}/accuracy_pareto.png", dpi=120)
     plt.close(fig)
