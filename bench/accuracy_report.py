@@ -12,6 +12,7 @@ import math
 import sys
 
 import matplotlib
+import numpy
 
 matplotlib.use("Agg")  # files only, no display
 import matplotlib.pyplot as plt  # noqa: E402
@@ -23,7 +24,8 @@ MARKERS = {"0.9": "o", "0.5": "s", "0.25": "^"}
 COLOURS = {"small": "tab:blue", "finite": "tab:red"}
 # small and finite coincide at this amplitude: finite is drawn dashed with open markers on top.
 LINE = {"small": dict(ls="-", lw=1.6), "finite": dict(ls="--", lw=1.0, markerfacecolor="none")}
-QUANTITIES = (("half_period_s", "half period"), ("first_peak_m", "first tip peak"))
+QUANTITIES = (("half_period_fit_s", "half period (sine fit)"), ("half_period_s", "half period (zero crossings)"),
+              ("first_peak_m", "first tip peak"))
 
 
 def read_list(path):
@@ -51,6 +53,33 @@ def first_swing_peak(directory):
     return u1 + s01 * (vertex - t1) + curvature * (vertex - t0) * (vertex - t1), vertex
 
 
+def fitted_half_period(directory):
+    """pi / omega of the sinusoid u_z = a sin(omega t) + b cos(omega t) + c fitted to the whole
+    tip timeseries by least squares. The zero crossings of the summary's half period move with
+    the higher modes and the small high-frequency ripple on the tip (about 3e-5 of the half
+    period); the fit averages them out and sees the fundamental mode alone."""
+    with open(f"{directory}/timeseries.csv") as f:
+        rows = list(csv.DictReader(f))
+    t = numpy.array([float(r["time"]) for r in rows])
+    u = numpy.array([float(r["tip_uz"]) for r in rows])
+
+    def residual(omega):
+        basis = numpy.column_stack([numpy.sin(omega * t), numpy.cos(omega * t), numpy.ones_like(t)])
+        coefficients = numpy.linalg.lstsq(basis, u, rcond=None)[0]
+        r = u - basis @ coefficients
+        return r @ r
+
+    # A coarse scan around the cantilever's omega ~ 0.65 rad/s, then a golden-section search.
+    grid = numpy.linspace(0.4, 0.9, 501)
+    k = int(numpy.argmin([residual(w) for w in grid]))
+    lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
+    ratio = (math.sqrt(5) - 1) / 2
+    for _ in range(80):
+        a, b = hi - ratio * (hi - lo), lo + ratio * (hi - lo)
+        lo, hi = (lo, b) if residual(a) < residual(b) else (a, hi)
+    return math.pi / (0.5 * (lo + hi))
+
+
 def load_run(model, safety, spacing, directory):
     s = json.load(open(f"{directory}/summary.json"))
     tip = s["probes"]["tip"]
@@ -68,6 +97,7 @@ def load_run(model, safety, spacing, directory):
         "wall_s": s["wall_s"],
         "master_steps_per_s": s["master_steps_per_s"],
         "half_period_s": tip["half_period_s"],
+        "half_period_fit_s": fitted_half_period(directory),
         "first_peak_m": peak,
         "first_peak_time_s": peak_time,
         "summary_first_extremum_m": tip["first_peak"]["value"],
@@ -162,8 +192,10 @@ def main():
             fit["energy_p"] = math.nan
         fits.append(fit)
 
+    runs = [r for rs in series.values() for r in rs]  # by model, safety, falling spacing
     run_columns = ["model", "safety", "spacing_m", "spacing_actual_m", "masters", "steps", "dt_s", "wall_s",
-                   "master_steps_per_s", "half_period_s", "half_period_s_error_rel", "first_peak_m",
+                   "master_steps_per_s", "half_period_fit_s", "half_period_fit_s_error_rel", "half_period_s",
+                   "half_period_s_error_rel", "first_peak_m",
                    "first_peak_m_error_rel", "first_peak_time_s", "summary_first_extremum_m",
                    "summary_first_extremum_time_s", "energy_rel_error_max"]
     with open(f"{out}/accuracy.csv", "w", newline="") as f:
@@ -171,7 +203,8 @@ def main():
         w.writerow(run_columns)
         for r in runs:
             w.writerow([r[c] if isinstance(r[c], str) else f"{r[c]:.7g}" for c in run_columns])
-    fit_columns = ["model", "safety", "points", "spacings_m", "half_period_s_method", "half_period_s_q0",
+    fit_columns = ["model", "safety", "points", "spacings_m", "half_period_fit_s_method", "half_period_fit_s_q0",
+                   "half_period_fit_s_p", "half_period_fit_s_C", "half_period_s_method", "half_period_s_q0",
                    "half_period_s_p", "half_period_s_C", "first_peak_m_method", "first_peak_m_q0", "first_peak_m_p",
                    "first_peak_m_C", "energy_p"]
     with open(f"{out}/accuracy_fit.csv", "w", newline="") as f:
@@ -180,23 +213,32 @@ def main():
         for fit in fits:
             w.writerow([fit[c] if isinstance(fit[c], (str, int)) else f"{fit[c]:.7g}" for c in fit_columns])
 
-    print("\nRuns (one thread each; errors relative to the series' Richardson value q0):")
+    print("\nRuns (one thread each, 10 s simulated; err% relative to the series' q0 below). half_fit:"
+          " pi/omega of a sine fitted to the tip; half_zc: the summary's half period (zero crossings);"
+          " peak: largest tip u_z before the first zero crossing; energy: largest relative energy error")
     print(f"{'model':6} {'safety':>6} {'dx':>7} {'masters':>7} {'steps':>6} {'dt_s':>9} {'wall_s':>8} "
-          f"{'Mmst/s':>7} {'half_per_s':>10} {'err%':>8} {'peak_m':>9} {'err%':>8} {'energy_err':>10}")
+          f"{'Mmst/s':>6} {'half_fit_s':>10} {'err%':>8} {'half_zc_s':>10} {'err%':>8} {'peak_m':>9} {'err%':>8} "
+          f"{'energy':>9}")
     for r in runs:
         print(f"{r['model']:6} {r['safety']:>6} {r['spacing_actual_m']:7.4f} {r['masters']:7d} {r['steps']:6d} "
-              f"{r['dt_s']:9.3e} {r['wall_s']:8.2f} {r['master_steps_per_s'] / 1e6:7.2f} "
-              f"{r['half_period_s']:10.5f} {100 * r['half_period_s_error_rel']:+8.4f} "
-              f"{r['first_peak_m']:9.6f} {100 * r['first_peak_m_error_rel']:+8.4f} {r['energy_rel_error_max']:10.3e}")
-    print("\nConverged values q0 and observed orders p of q(dx) = q0 + C dx^p per series: richardson3 ="
-          " through the three finest spacings (listed); lsq4 = least squares on the four finest, where the"
-          " three finest are not monotone; energy p = order of the largest energy error, two finest spacings:")
-    print(f"{'model':6} {'safety':>6} {'three finest dx':>20} {'half_period_q0':>14} {'p':>6} {'method':>11} "
-          f"{'peak_q0_m':>10} {'p':>6} {'method':>11} {'energy p':>8}")
+              f"{r['dt_s']:9.3e} {r['wall_s']:8.2f} {r['master_steps_per_s'] / 1e6:6.2f} "
+              f"{r['half_period_fit_s']:10.6f} {100 * r['half_period_fit_s_error_rel']:+8.4f} "
+              f"{r['half_period_s']:10.6f} {100 * r['half_period_s_error_rel']:+8.4f} "
+              f"{r['first_peak_m']:9.6f} {100 * r['first_peak_m_error_rel']:+8.4f} {r['energy_rel_error_max']:9.2e}")
+    print("\nConverged values q0 and observed orders p of q(dx) = q0 + C dx^p per series. method: R3 = Richardson"
+          " through the three finest spacings; L4 = least squares on the four finest, where the three finest are"
+          " not monotone (its p is then a fit parameter, not an observed order); F = no fit (q0 = the finest run); energy p: order of the largest"
+          " energy error from the two finest spacings")
+    print(f"{'model':6} {'safety':>6} {'three finest dx':>18} {'half_fit_q0_s':>13} {'p':>5} {'':2} "
+          f"{'half_zc_q0_s':>12} {'p':>5} {'':2} {'peak_q0_m':>9} {'p':>5} {'':2} {'energy p':>8}")
+    short = {"richardson3": "R3", "lsq4": "L4", "finest": "F"}
     for fit in fits:
-        print(f"{fit['model']:6} {fit['safety']:>6} {fit['spacings_m']:>20} {fit['half_period_s_q0']:14.5f} "
-              f"{fit['half_period_s_p']:6.2f} {fit['half_period_s_method']:>11} {fit['first_peak_m_q0']:10.6f} "
-              f"{fit['first_peak_m_p']:6.2f} {fit['first_peak_m_method']:>11} {fit['energy_p']:8.2f}")
+        print(f"{fit['model']:6} {fit['safety']:>6} {fit['spacings_m']:>18} "
+              f"{fit['half_period_fit_s_q0']:13.6f} {fit['half_period_fit_s_p']:5.2f} "
+              f"{short[fit['half_period_fit_s_method']]:2} "
+              f"{fit['half_period_s_q0']:12.6f} {fit['half_period_s_p']:5.2f} {short[fit['half_period_s_method']]:2} "
+              f"{fit['first_peak_m_q0']:9.6f} {fit['first_peak_m_p']:5.2f} {short[fit['first_peak_m_method']]:2} "
+              f"{fit['energy_p']:8.2f}")
     print(f"\nFor comparison: Kirchhoff plate strip {KIRCHHOFF_HALF_PERIOD} s, FORMULATION's converged "
           f"Reissner-Mindlin {RM_HALF_PERIOD} s, seed first peak {SEED_FIRST_PEAK} m")
     missing = [f"{m} {s}" for (m, s), rs in series.items() if len(rs) < max(len(x) for x in series.values())]
@@ -226,22 +268,26 @@ def main():
     plt.close(fig)
 
     # Fig. 7: half period against spacing, with the Kirchhoff and Reissner-Mindlin values; the
-    # right panel zooms on the convergence.
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
-    for ax in axes:
-        for key, rs in series.items():
-            ax.plot([r["spacing_actual_m"] for r in rs], [r["half_period_s"] for r in rs],
-                    marker=MARKERS.get(key[1], "x"), color=COLOURS[key[0]], label=label[key], **LINE[key[0]])
+    # other panels zoom on the convergence of the two estimates.
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.8))
+    panels = (("half_period_fit_s", "Half period (sine fit) against spacing (seed's Fig. 7)"),
+              ("half_period_fit_s", "zoom: pi/omega of a sine fitted to the tip"),
+              ("half_period_s", "zoom: interval between the zero crossings"))
+    for ax, (key, title) in zip(axes, panels):
+        for k, rs in series.items():
+            ax.plot([r["spacing_actual_m"] for r in rs], [r[key] for r in rs],
+                    marker=MARKERS.get(k[1], "x"), color=COLOURS[k[0]], label=label[k], **LINE[k[0]])
         ax.axhline(RM_HALF_PERIOD, color="black", ls="--", label=f"Reissner-Mindlin, converged {RM_HALF_PERIOD} s")
         ax.set_xscale("log")
         ax.set_xlabel("master spacing dx (m)")
         ax.set_ylabel("half period of the tip (s)")
+        ax.set_title(title, fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
+    for ax, key in zip(axes[1:], ("half_period_fit_s", "half_period_s")):
+        for fit in fits:
+            ax.axhline(fit[key + "_q0"], color=COLOURS[fit["model"]], ls=":", lw=0.8)
+        ax.text(0.02, 0.97, "dotted: fitted q0 of each series", transform=ax.transAxes, va="top", fontsize=8)
     axes[0].axhline(KIRCHHOFF_HALF_PERIOD, color="grey", ls=":", label=f"Kirchhoff plate strip {KIRCHHOFF_HALF_PERIOD} s")
-    axes[0].set_title("Half period against spacing (seed's Fig. 7)")
-    axes[1].set_title("zoom; dotted: fitted q0 of each series")
-    for fit in fits:
-        axes[1].axhline(fit["half_period_s_q0"], color=COLOURS[fit["model"]], ls=":", lw=0.8)
     axes[0].legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(f"{fig_dir}/accuracy_half_period.png", dpi=120)
@@ -296,7 +342,7 @@ def main():
         w.writerows(long_rows)
 
     # Pareto: error against wall time, one marker per run.
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    fig, axes = plt.subplots(1, 3, figsize=(16, 4.8))
     for ax, (key, name) in zip(axes, QUANTITIES):
         for (model, safety), rs in series.items():
             ax.scatter([r["wall_s"] for r in rs], [max(abs(r[key + "_error_rel"]), 1e-9) for r in rs],
