@@ -1,18 +1,19 @@
 #include "probe_analysis.hpp"
 
+#include <cmath>
+
 namespace hmps {
 
-std::optional<Peak> first_peak(std::span<const double> time, std::span<const double> u,
-                               std::span<const double> v) {
-    // From i = 2 on: at t = 0 the velocity may be exactly zero (a start from rest).
-    for (std::size_t i = 2; i < v.size(); ++i) {
-        const bool maximum = v[i - 1] > 0.0 && v[i] <= 0.0;
-        const bool minimum = v[i - 1] < 0.0 && v[i] >= 0.0;
-        if (!maximum && !minimum) continue;
-        // v changed sign between samples i-1 and i; the extreme sample is one of them.
-        const bool earlier_is_extreme = maximum ? u[i - 1] >= u[i] : u[i - 1] <= u[i];
-        const std::size_t c = earlier_is_extreme ? i - 1 : i;
-        if (c + 1 >= u.size()) return std::nullopt;
+std::optional<Peak> first_peak(std::span<const double> time, std::span<const double> u) {
+    // The largest |u| so far becomes the peak once |u| has fallen below half of it: a
+    // ripple of higher modes on the rising flank makes local extrema (and velocity sign
+    // changes) before the real one, but never such a drop.
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < u.size(); ++i) {
+        if (std::abs(u[i]) > std::abs(u[best])) best = i;
+        if (!(std::abs(u[i]) < 0.5 * std::abs(u[best]))) continue;
+        if (best == 0) return std::nullopt; // falling from the start: no peak
+        const std::size_t c = best;
         // Vertex of the parabola through (t0,u0), (t1,u1), (t2,u2) (divided differences).
         const double t0 = time[c - 1], t1 = time[c], t2 = time[c + 1];
         const double u0 = u[c - 1], u1 = u[c], u2 = u[c + 1];

@@ -11,11 +11,11 @@ struct Peak {
     double time = 0.0;  // s
 };
 
-// The first extremum of u: the first step after t = 0 where v changes sign, refined by the
-// parabola through the three u samples around the extreme sample. Nullopt when v never
-// changes sign (or the extremum is the last sample).
-std::optional<Peak> first_peak(std::span<const double> time, std::span<const double> u,
-                               std::span<const double> v);
+// The first peak of u: the sample of largest |u| before |u| first falls below half of it,
+// refined by the parabola through it and its neighbours. Local extrema of a ripple on the way
+// up do not count. Nullopt when |u| never falls to half its largest value so far (still
+// rising, monotonic) or falls from the start.
+std::optional<Peak> first_peak(std::span<const double> time, std::span<const double> u);
 
 struct ZeroCrossings {
     int count = 0;

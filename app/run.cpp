@@ -85,7 +85,6 @@ void Run::record_step() {
     for (std::size_t p = 0; p < probes_.size(); ++p) {
         const std::size_t z = 3 * static_cast<std::size_t>(probes_[p].master) + 2;
         histories_[p].displacement_z.push_back(state_.position[z] - model_.reference_position[z]);
-        histories_[p].velocity_z.push_back(state_.velocity[z]);
     }
 }
 

@@ -6,8 +6,8 @@
 #include "timeseries.hpp"
 
 #include "engine/diagnostics.hpp"
-#include "engine/state.hpp"
 #include "engine/newton_static.hpp"
+#include "engine/state.hpp"
 
 #include <vector>
 
@@ -21,9 +21,9 @@ struct RunSettings {
     double safety = 0.9;          // time.safety, named in failure messages
 };
 
-// Every step's probe u_z and v_z: cheap to keep, and enough to find peaks and periods.
+// Every step's probe u_z: cheap to keep, and enough to find peaks and periods.
 struct ProbeHistory {
-    std::vector<double> displacement_z, velocity_z;
+    std::vector<double> displacement_z;
 };
 
 class Run {

@@ -67,7 +67,7 @@ RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& fac
         entry.master = probe.master;
         std::copy(probe.reference, probe.reference + 3, entry.reference);
         displacement(model, run.state(), probe.master, entry.displacement);
-        entry.first_peak = first_peak(run.step_times(), history.displacement_z, history.velocity_z);
+        entry.first_peak = first_peak(run.step_times(), history.displacement_z);
         const ZeroCrossings crossings = zero_crossings(run.step_times(), history.displacement_z);
         entry.half_period = crossings.half_period;
         entry.zero_crossings = crossings.count;

@@ -76,7 +76,7 @@ TEST_CASE("the first peak of a sine is refined by the parabola through three sam
     const Signal s =
         sampled([&](double t) { return amplitude * std::sin(omega * t); },
                 [&](double t) { return amplitude * omega * std::cos(omega * t); }, h, 20.0);
-    const std::optional<Peak> peak = first_peak(s.time, s.u, s.v);
+    const std::optional<Peak> peak = first_peak(s.time, s.u);
     REQUIRE(peak);
     const double peak_time = pi / (2 * omega);
     double raw_best = 0.0;
@@ -97,7 +97,7 @@ TEST_CASE("the first peak may be a minimum, and a start from rest is not a peak"
     const Signal s =
         sampled([&](double t) { return -amplitude * (1 - std::cos(omega * t)); },
                 [&](double t) { return -amplitude * omega * std::sin(omega * t); }, 0.01, 5.0);
-    const std::optional<Peak> peak = first_peak(s.time, s.u, s.v);
+    const std::optional<Peak> peak = first_peak(s.time, s.u);
     REQUIRE(peak);
     CHECK(peak->value == Approx(-2 * amplitude).epsilon(1e-8));
     CHECK(peak->time == Approx(pi / omega).epsilon(1e-6));
@@ -106,8 +106,31 @@ TEST_CASE("the first peak may be a minimum, and a start from rest is not a peak"
 TEST_CASE("a monotonic signal has no first peak", "[probe_analysis]") {
     const Signal s =
         sampled([](double t) { return t * t; }, [](double t) { return 2 * t; }, 0.01, 1.0);
-    CHECK_FALSE(first_peak(s.time, s.u, s.v));
-    // A sign change at the very last sample has no third sample for the parabola.
-    const std::vector<double> time = {0, 1, 2}, u = {0, 1, 1.5}, v = {1, 1, -1};
-    CHECK_FALSE(first_peak(time, u, v));
+    CHECK_FALSE(first_peak(s.time, s.u));
+    // Nor has one that turns but has not yet fallen to half its peak, nor one falling from
+    // its start.
+    const std::vector<double> time = {0, 1, 2, 3}, turning = {0, 1, 1.5, 1.2},
+                              falling = {1, 0.8, 0.4, 0.1};
+    CHECK_FALSE(first_peak(time, turning));
+    CHECK_FALSE(first_peak(time, falling));
+}
+
+TEST_CASE("a ripple on the rising flank does not make a first peak", "[probe_analysis]") {
+    // The first mode with a small fast component, as at the cantilever's tip: the velocity
+    // changes sign on the way up, but the peak is the first-mode one near pi / (2 omega).
+    const double omega = 0.6515, amplitude = 0.015, ripple = 2e-4, fast = 40.0;
+    const Signal s = sampled(
+        [&](double t) { return amplitude * std::sin(omega * t) + ripple * std::sin(fast * t); },
+        [&](double t) {
+            return amplitude * omega * std::cos(omega * t) + ripple * fast * std::cos(fast * t);
+        },
+        0.005, 10.0);
+    int velocity_sign_changes = 0;
+    for (std::size_t i = 1; i < s.v.size() && s.time[i] < 2.0; ++i)
+        velocity_sign_changes += (s.v[i - 1] > 0) != (s.v[i] > 0);
+    REQUIRE(velocity_sign_changes > 0);
+    const std::optional<Peak> peak = first_peak(s.time, s.u);
+    REQUIRE(peak);
+    CHECK(peak->value == Approx(amplitude).epsilon(ripple / amplitude * 1.01));
+    CHECK(peak->time == Approx(pi / (2 * omega)).epsilon(0.1));
 }
