@@ -25,8 +25,8 @@ constexpr Limit at_most(double value) {
 constexpr std::string_view geometry_choices[] = {"rectangle", "cylinder", "sphere_cap",
                                                  "hemisphere", "mesh"};
 constexpr std::string_view rotation_choices[] = {"small", "finite"};
-constexpr std::string_view initial_choices[] = {"rest", "cantilever_mode", "uniform", "spin",
-                                                "random"};
+constexpr std::string_view initial_choices[] = {"rest",   "cantilever_mode", "uniform",
+                                                "spin",   "random",          "checkerboard"};
 constexpr std::string_view support_choices[] = {"clamp",    "pin",       "free",
                                                 "symmetry", "diaphragm", "prescribed"};
 constexpr std::string_view hold_choices[] = {"pin", "clamp"};
@@ -352,8 +352,10 @@ const KeySpec scene_keys[] = {
     {.path = "initial.velocity",
      .kind = ValueKind::vec3,
      .unit = "m/s",
-     .only_for = "uniform",
-     .description = "Velocity of every master."},
+     .only_for = "uniform,checkerboard",
+     .description = "Velocity of every master; `checkerboard`: +velocity and -velocity on "
+                    "alternate masters (neighbours along a face edge differ), the shortest "
+                    "wave of a quadrilateral lattice."},
     {.path = "initial.rate",
      .unit = "rad/s",
      .only_for = "spin",

@@ -148,11 +148,6 @@ void Run::check() {
         fail("non-finite state at " + master_text(health.master) +
              ": the step is unstable; lower time.safety (now " + format_number(settings_.safety) +
              ")");
-    if (health.trouble == Trouble::rotation_bound)
-        fail("|theta| = " + format_number(health.value) + " rad at " + master_text(health.master) +
-             " passed the small-rotation model's bound model.theta_max = " +
-             format_number(model_.small_rotation_bound) +
-             " rad; use model.rotations = \"finite\" or a smaller load");
     const Energies e = energies(model_, state_);
     update_energy_scale(e);
     const double error = energy_error(e);
@@ -173,6 +168,13 @@ void Run::check() {
              format_number(settings_.energy_growth) + "), fastest at " + master_text(fastest) +
              "; lower time.safety (now " + format_number(settings_.safety) + ")");
     }
+    // After the energy check: an unstable step also throws directors past the bound, and
+    // then the step, not the load, is what to change.
+    if (health.trouble == Trouble::rotation_bound)
+        fail("|theta| = " + format_number(health.value) + " rad at " + master_text(health.master) +
+             " passed the small-rotation model's bound model.theta_max = " +
+             format_number(model_.small_rotation_bound) +
+             " rad; use model.rotations = \"finite\" or a smaller load");
 }
 
 std::string Run::master_text(int master) const {

@@ -949,6 +949,10 @@ class SceneReader {
             UniformStart start;
             std::ranges::copy(keys_.vector<3>("initial.velocity", type), start.velocity);
             scene.initial = start;
+        } else if (type == "checkerboard") {
+            CheckerboardStart start;
+            std::ranges::copy(keys_.vector<3>("initial.velocity", type), start.velocity);
+            scene.initial = start;
         } else if (type == "spin") {
             scene.initial = read_spin(type);
         } else {

@@ -85,13 +85,17 @@ struct CantileverModeStart {
 struct UniformStart {
     double velocity[3] = {0, 0, 0}; // m/s
 };
+struct CheckerboardStart {
+    double velocity[3] = {0, 0, 0}; // m/s, with alternating sign
+};
 struct SpinStart {
     double rate = 0.0;                           // rad/s
     double axis[3] = {0, 0, 1};                  // unit
     std::optional<std::array<double, 3>> center; // m; nullopt: reference bounding-box centre
 };
 using InitialCondition =
-    std::variant<RestStart, CantileverModeStart, UniformStart, SpinStart, RandomPerturbation>;
+    std::variant<RestStart, CantileverModeStart, UniformStart, SpinStart, RandomPerturbation,
+                 CheckerboardStart>;
 
 // [render] and [camera]: how frames look and at which simulated times they are taken.
 struct RenderSettings {

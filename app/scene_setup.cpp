@@ -230,7 +230,8 @@ void apply_partial_and_prescribed(const Selector& select, const Scene& scene,
     }
 }
 
-void apply_initial_condition(const Scene& scene, const Model& model, State& state) {
+void apply_initial_condition(const Scene& scene, const ShellGeometry& geometry, const Model& model,
+                             State& state) {
     std::visit(
         [&](const auto& start) {
             using Start = std::decay_t<decltype(start)>;
@@ -258,6 +259,15 @@ void apply_initial_condition(const Scene& scene, const Model& model, State& stat
                 set_rigid_spin(model, state, omega, center);
             } else if constexpr (std::is_same_v<Start, RandomPerturbation>) {
                 add_random_perturbation(model, state, start);
+            } else if constexpr (std::is_same_v<Start, CheckerboardStart>) {
+                std::vector<int> signs;
+                try {
+                    signs = checkerboard_signs(geometry);
+                } catch (const std::invalid_argument& error) {
+                    throw InputError(scene.file + ": initial.type = \"checkerboard\": " +
+                                     error.what());
+                }
+                set_checkerboard_velocity(model, state, signs, start.velocity);
             }
         },
         scene.initial);
@@ -314,7 +324,7 @@ Setup build_setup(const Scene& scene) {
         throw InputError(scene.file + ": " + error.what());
     }
     setup.state = make_rest_state(setup.model);
-    apply_initial_condition(scene, setup.model, setup.state);
+    apply_initial_condition(scene, geometry, setup.model, setup.state);
 
     for (const ProbeSpec& spec : scene.probes) {
         const std::array<double, 3> point =

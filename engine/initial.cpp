@@ -4,6 +4,8 @@
 #include "vec3.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace hmps {
 
@@ -148,6 +150,55 @@ void add_random_perturbation(const Model& model, State& state, const RandomPertu
             vec3::rotate(w, axis, angle);
         }
     }
+    finish_state_edit(model, state);
+}
+
+std::vector<int> checkerboard_signs(const ShellGeometry& geometry) {
+    const int n = geometry.masters();
+    // Neighbours along face edges: a breadth-first walk colours each from the one before.
+    std::vector<std::vector<int>> neighbours(static_cast<std::size_t>(n));
+    for (int f = 0; f < geometry.faces(); ++f) {
+        const int begin = geometry.face_offset[f], end = geometry.face_offset[f + 1];
+        for (int c = begin; c < end; ++c) {
+            const int a = geometry.face_vertex[c];
+            const int b = geometry.face_vertex[c + 1 < end ? c + 1 : begin];
+            neighbours[a].push_back(b);
+            neighbours[b].push_back(a);
+        }
+    }
+    std::vector<int> sign(static_cast<std::size_t>(n), 0), queue;
+    queue.reserve(static_cast<std::size_t>(n));
+    for (int start = 0; start < n; ++start) {
+        if (sign[start] != 0) continue;
+        sign[start] = 1;
+        queue.assign(1, start);
+        for (std::size_t next = 0; next < queue.size(); ++next) {
+            const int i = queue[next];
+            for (int j : neighbours[i]) {
+                if (sign[j] == sign[i])
+                    throw std::invalid_argument(
+                        "checkerboard: the faces admit none "
+                        "(masters " +
+                        std::to_string(i) + " and " + std::to_string(j) +
+                        " share an edge and a colour); it needs a quadrilateral lattice with an "
+                        "even number of cells around any closed ring");
+                if (sign[j] == 0) {
+                    sign[j] = -sign[i];
+                    queue.push_back(j);
+                }
+            }
+        }
+    }
+    return sign;
+}
+
+void set_checkerboard_velocity(const Model& model, State& state, const std::vector<int>& signs,
+                               const double velocity[3]) {
+    if (static_cast<int>(signs.size()) != model.masters)
+        throw std::invalid_argument("checkerboard: one sign per master needed");
+    for (int i = 0; i < model.masters; ++i)
+        for (int k = 0; k < 3; ++k)
+            state.velocity[3 * i + k] = signs[i] * velocity[k];
     finish_state_edit(model, state);
 }
 

@@ -2,9 +2,11 @@
 // degrees of freedom stay at rest and forces match the new configuration.
 #pragma once
 
+#include "geometry.hpp"
 #include "state.hpp"
 
 #include <cstdint>
+#include <vector>
 
 namespace hmps {
 
@@ -30,5 +32,15 @@ struct RandomPerturbation {
     double angular_velocity = 0.0; // rad/s
 };
 void add_random_perturbation(const Model& model, State& state, const RandomPerturbation& p);
+
+// +1 or -1 per master such that the two ends of every face edge differ: the checkerboard
+// colouring of a quadrilateral lattice (master 0 gets +1, each connected piece starts at +1).
+// Throws std::invalid_argument when the faces admit none (a triangle, an odd closed ring).
+std::vector<int> checkerboard_signs(const ShellGeometry& geometry);
+
+// v_i = sign_i velocity: the shortest wave the lattice carries, where a spurious zero-energy
+// (hourglass) mode would show first.
+void set_checkerboard_velocity(const Model& model, State& state, const std::vector<int>& signs,
+                               const double velocity[3]);
 
 } // namespace hmps

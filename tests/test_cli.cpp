@@ -379,3 +379,120 @@ TEST_CASE("summary states the geometry and why rotary inertia is scaled", "[cli]
     CHECK(std::abs(summary["probes"]["top"]["displacement"].array[2].number) < 1e-12);
     CHECK(std::filesystem::exists(directory.file("vtk") + "/cylinder.pvd"));
 }
+
+namespace {
+
+// The shipped cantilever with its [initial] table replaced, at dx = 1 m (11 x 11 masters).
+std::string cantilever_starting(const std::string& initial) {
+    const std::string scene = read_text(cantilever_path);
+    const std::size_t begin = scene.find("[initial]"), end = scene.find("[[probe]]");
+    REQUIRE(begin != std::string::npos);
+    REQUIRE(end > begin);
+    return scene.substr(0, begin) + initial + "\n" + scene.substr(end);
+}
+
+// Every degree of freedom perturbed: energy in the highest modes from the first step.
+const std::string random_start = "[initial]\ntype = \"random\"\nseed = 7\ndisplacement = 1e-4\n"
+                                 "velocity = 1e-3\nrotation = 1e-4\nangular_velocity = 1e-3\n";
+
+struct StressRun {
+    CommandResult result;
+    Json summary;
+};
+
+StressRun stress_run(ScratchDirectory& directory, const std::string& name,
+                     const std::string& initial, std::vector<std::string> sets) {
+    write_text(directory.file(name + ".toml"), cantilever_starting(initial));
+    std::vector<std::string> arguments = {"run",    directory.file(name + ".toml"),
+                                          "--out",  directory.file(name),
+                                          "--quiet", "--threads",
+                                          "1",      "--set",
+                                          "shell.spacing=1"};
+    for (const std::string& set : sets)
+        arguments.insert(arguments.end(), {"--set", set});
+    StressRun run{run_hmps(arguments), {}};
+    run.summary = parse_json(read_text(directory.file(name) + "/summary.json"));
+    return run;
+}
+
+} // namespace
+
+// Fast cells of bench/stability. A rough start meets the leapfrog's own energy error in its
+// top modes, up to phi^2 / (4 - phi^2) of their energy at omega dt = phi: bounded but above
+// the default 5 % alarm, so those runs allow 100 % (checks.energy_growth = 1).
+TEST_CASE("a random start runs bounded at 0.9 of the stable step and stops above it",
+          "[cli][stability]") {
+    ScratchDirectory directory;
+    const StressRun stable = stress_run(directory, "stable", random_start,
+                                        {"checks.energy_growth=1", "scene.duration=60"});
+    INFO(stable.result.err);
+    CHECK(stable.result.exit_code == 0);
+    CHECK(stable.summary["steps"].number == 2000);
+    CHECK(stable.summary["energy_rel_error_max"].number < 0.25); // measured 0.16
+
+    const StressRun above = stress_run(directory, "above", random_start,
+                                       {"checks.energy_growth=1", "scene.duration=60",
+                                        "time.safety=1.2"});
+    CHECK(above.result.exit_code == 3);
+    CHECK_THAT(above.result.err, Contains("numerical failure") && Contains("time.safety (now 1.2)"));
+    CHECK(above.summary["steps"].number < 20); // an unstable step shows within a few steps
+
+    // The small model's directors run past their bound too, but the step is the cause.
+    const StressRun small = stress_run(directory, "small", random_start,
+                                       {"checks.energy_growth=1", "scene.duration=60",
+                                        "time.safety=1.2", "model.rotations=small",
+                                        "output.interval=10"});
+    CHECK(small.result.exit_code == 3);
+    CHECK_THAT(small.result.err, Contains("time.safety (now 1.2)"));
+    CHECK_THAT(small.result.err, !Contains("smaller load"));
+}
+
+TEST_CASE("a tip deflection of the order of the length stops `small` at its bound; `finite` runs",
+          "[cli][stability]") {
+    ScratchDirectory directory;
+    // V0 = omega L with omega = pi / 4.8 s: a first tip peak of about L = 10 m.
+    const std::string large = "[initial]\ntype = \"cantilever_mode\"\namplitude = 6.5\n";
+    const StressRun small = stress_run(directory, "small", large, {"model.rotations=small"});
+    CHECK(small.result.exit_code == 3);
+    CHECK_THAT(small.result.err, Contains("model.theta_max = 0.3") &&
+                                     Contains("model.rotations = \"finite\""));
+    const StressRun finite = stress_run(directory, "finite", large, {"model.rotations=finite"});
+    INFO(finite.result.err);
+    CHECK(finite.result.exit_code == 0);
+    CHECK(finite.summary["probes"]["tip"]["first_peak"]["value"].number > 5.0); // measured 7.7 m
+    CHECK(finite.summary["energy_rel_error_max"].number < 0.01);               // measured 0.0033
+}
+
+TEST_CASE("a checkerboard start and a 1e-4 thin plate with rotary scaling stay bounded",
+          "[cli][stability]") {
+    ScratchDirectory directory;
+    const StressRun checker = stress_run(
+        directory, "checker", "[initial]\ntype = \"checkerboard\"\nvelocity = [0.01, 0.01, 0.01]\n",
+        {"checks.energy_growth=1", "scene.duration=60"});
+    INFO(checker.result.err);
+    CHECK(checker.result.exit_code == 0);
+    CHECK(checker.summary["energy_rel_error_max"].number < 0.1); // measured 0.050
+
+    const StressRun thin = stress_run(directory, "thin", random_start,
+                                      {"checks.energy_growth=1", "scene.duration=60",
+                                       "shell.thickness=0.001", "model.rotary_inertia_scaling=true"});
+    INFO(thin.result.err);
+    CHECK(thin.result.exit_code == 0);
+    CHECK(thin.summary["rotary_inertia_scaling"].boolean);
+    CHECK(thin.summary["steps"].number > 2000);
+    CHECK(thin.summary["energy_rel_error_max"].number < 0.25); // measured 0.155
+}
+
+TEST_CASE("a checkerboard on a triangle mesh is an input error", "[cli][stability][errors]") {
+    ScratchDirectory directory;
+    write_text(directory.file("square.obj"), "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n");
+    write_text(directory.file("mesh.toml"),
+               "[shell]\ngeometry = \"mesh\"\nfile = \"square.obj\"\nthickness = 0.1\n"
+               "[material]\nyoung = 1e6\npoisson = 0.3\ndensity = 1000.0\n"
+               "[initial]\ntype = \"checkerboard\"\nvelocity = [0.0, 0.0, 1.0]\n");
+    const CommandResult result = run_hmps({"run", directory.file("mesh.toml"), "--until", "0.1",
+                                           "--out", directory.file("out"), "--quiet"});
+    check_one_line_error(result);
+    CHECK_THAT(result.err, Contains("initial.type = \"checkerboard\"") &&
+                               Contains("quadrilateral lattice"));
+}

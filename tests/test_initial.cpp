@@ -3,6 +3,10 @@
 
 #include <catch2/catch.hpp>
 
+#include "engine/curved_geometry.hpp"
+#include "engine/mesh_geometry.hpp"
+
+#include <algorithm>
 #include <cmath>
 
 using namespace hmps;
@@ -113,4 +117,49 @@ TEST_CASE("a rigid rotation moves positions and directors by the rotation", "[in
     CHECK(state.position[3 * i + 1] == Approx(0.0).margin(1e-15));
     CHECK(state.position[3 * i + 2] == Approx(1.0));
     CHECK(state.director[3 * i + 1] == Approx(-1.0));
+}
+
+TEST_CASE("the checkerboard alternates across every face edge and carries no net momentum",
+          "[initial][checkerboard]") {
+    const ShellGeometry plate = make_rectangle({1.0, 0.75, 0.125}); // 9 x 7 masters
+    const std::vector<int> signs = checkerboard_signs(plate);
+    REQUIRE(static_cast<int>(signs.size()) == plate.masters());
+    for (int i = 0; i < plate.masters(); ++i) {
+        // Lattice index from the reference position: the sign is (-1)^(ix + iy).
+        const long ix = std::lround(plate.position[3 * i] / 0.125);
+        const long iy = std::lround(plate.position[3 * i + 1] / 0.125);
+        CHECK(signs[i] == ((ix + iy) % 2 == 0 ? 1 : -1));
+    }
+    ModelSettings settings;
+    settings.thickness = 0.05;
+    settings.material = {1.0e6, 0.3, 1000.0};
+    const Model model = build_model(plate, settings);
+    State state = make_rest_state(model);
+    const double velocity[3] = {0.0, 0.0, 0.02};
+    set_checkerboard_velocity(model, state, signs, velocity);
+    for (int i = 0; i < model.masters; ++i)
+        CHECK(state.velocity[3 * i + 2] == signs[i] * 0.02);
+    // Tributary masses weigh edge masters 1/2 and corners 1/4: along an odd row of masters
+    // the colours balance, 1/2 - 1 + 1 ... - 1 + 1/2 = 0, so the pattern has no momentum.
+    const Momenta p = momenta(model, state);
+    CHECK(std::fabs(p.linear[2]) <= 1e-12 * 0.02 * model.total_mass());
+    CHECK(energies(model, state).strain() == 0.0);
+}
+
+TEST_CASE("a checkerboard on a closed ring needs an even number of cells around it",
+          "[initial][checkerboard][errors]") {
+    CylinderSpec even{1.0, 1.0, 2 * 3.141592653589793, 2 * 3.141592653589793 / 12};
+    const ShellGeometry twelve = make_cylinder(even);
+    CHECK_NOTHROW(checkerboard_signs(twelve));
+    CylinderSpec odd = even;
+    odd.spacing = 2 * 3.141592653589793 / 11;
+    CHECK_THROWS_WITH(checkerboard_signs(make_cylinder(odd)),
+                      Catch::Matchers::Contains("even number of cells"));
+    const ShellGeometry triangle = make_mesh({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2});
+    CHECK_THROWS_WITH(checkerboard_signs(triangle), Catch::Matchers::Contains("checkerboard"));
+    const Model model = plate_model(PlateSpec{});
+    State state = make_rest_state(model);
+    const double velocity[3] = {0, 0, 1};
+    CHECK_THROWS_AS(set_checkerboard_velocity(model, state, {1, -1}, velocity),
+                    std::invalid_argument);
 }
