@@ -71,3 +71,7 @@ if(BUILD_TESTING)
   # others on a 2-core machine (a 0.1 s test took 10 s), so idle workers sleep instead.
   catch_discover_tests(hmps_tests PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endif()
+
+# Shell against 3-D solid on the seed's cantilever (issue 5): nice ./build/hmps_shell_vs_solid
+add_executable(hmps_shell_vs_solid bench/shell_vs_solid.cpp)
+target_link_libraries(hmps_shell_vs_solid PRIVATE hmps_engine)
