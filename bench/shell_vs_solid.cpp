@@ -30,17 +30,24 @@ namespace {
 using namespace hmps;
 
 constexpr double length = 10.0, width = 10.0, thickness = 2.0, tip_velocity = 0.01;
-constexpr double duration = 10.5; // s: two zero crossings of the tip, about 4.8 s apart
+// s: four zero crossings of the tip, about 4.8 s apart, as the scene scenes/cantilever.toml
+// runs (averaging three half periods damps the beat of the higher modes the start excites).
+constexpr double duration = 20.0;
 const Material material{1.0e6, 0.4, 1000.0};
 
 struct Run {
     std::string model, resolution;
-    double spacing = 0, dt = 0, half_period = 0, wall = 0, error = 0;
+    // half_period from the modal signal, tip_half_period from the tip's u_z (see below).
+    double spacing = 0, dt = 0, half_period = 0, tip_half_period = 0, wall = 0, error = 0;
     int masters = 0;
     long long steps = 0;
 };
 
 // Half period from the zero crossings of u(t) after t = 0 (as app/probe_analysis.cpp does).
+// Two signals: the tip's u_z (the seed's probe), and the modal signal q = sum_i m_i v0_i u_z,i,
+// the displacement projected on the starting velocity. The start excites higher modes a
+// little, and they shift the tip's crossings by up to 0.05 %, irregularly with dx; in q their
+// share is squared, so q's crossings give the smooth convergence Richardson needs at 0.1 %.
 struct Crossings {
     double previous = 0.0, previous_time = 0.0, first = 0.0, last = 0.0;
     int count = 0;
@@ -84,11 +91,18 @@ Run shell_run(double spacing) {
     const double dt = 0.9 * stable_time_step(model);
     const double tip_point[3] = {length, 0.5 * width, 0.0};
     const int tip = nearest_master(model, tip_point);
-    Crossings crossings;
+    std::vector<double> weight(model.masters); // m_i v0_i
+    for (int i = 0; i < model.masters; ++i)
+        weight[i] = model.mass[i] * state.velocity[3 * i + 2];
+    Crossings crossings, modal;
     while (state.time < duration) {
         step(model, state, dt);
         crossings.add(state.time,
                       state.position[3 * tip + 2] - model.reference_position[3 * tip + 2]);
+        double q = 0.0;
+        for (int i = 0; i < model.masters; ++i)
+            q += weight[i] * (state.position[3 * i + 2] - model.reference_position[3 * i + 2]);
+        modal.add(state.time, q);
     }
     Run run;
     run.wall = seconds_since(start);
@@ -100,7 +114,8 @@ Run shell_run(double spacing) {
     run.masters = model.masters;
     run.dt = dt;
     run.steps = state.step;
-    run.half_period = crossings.half_period();
+    run.half_period = modal.half_period();
+    run.tip_half_period = crossings.half_period();
     return run;
 }
 
@@ -132,13 +147,20 @@ Run solid_run(int layers) {
             std::fabs(std::fabs(X[1] - 0.5 * width) - nearest) < 1e-9)
             tip.push_back(i);
     }
-    Crossings crossings;
+    std::vector<double> weight(model.masters); // m_i v0_i
+    for (int i = 0; i < model.masters; ++i)
+        weight[i] = model.mass[i] * state.velocity[3 * i + 2];
+    Crossings crossings, modal;
     while (state.time < duration) {
         solid_step(model, state, dt);
         double u = 0.0;
         for (int i : tip)
             u += state.position[3 * i + 2] - model.reference_position[3 * i + 2];
         crossings.add(state.time, u / static_cast<double>(tip.size()));
+        double q = 0.0;
+        for (int i = 0; i < model.masters; ++i)
+            q += weight[i] * (state.position[3 * i + 2] - model.reference_position[3 * i + 2]);
+        modal.add(state.time, q);
     }
     Run run;
     run.wall = seconds_since(start);
@@ -148,7 +170,8 @@ Run solid_run(int layers) {
     run.masters = model.masters;
     run.dt = dt;
     run.steps = state.step;
-    run.half_period = crossings.half_period();
+    run.half_period = modal.half_period();
+    run.tip_half_period = crossings.half_period();
     return run;
 }
 
@@ -221,7 +244,7 @@ int main(int argc, char** argv) {
     }
     omp_set_num_threads(1);
     std::vector<double> shell_spacings = {2.5, 2.0, 1.25, 1.0, 0.5, 1.0 / 3.0, 0.25, 0.125};
-    std::vector<int> solid_layers = {2, 3, 4, 5, 6, 8};
+    std::vector<int> solid_layers = {2, 3, 4, 5, 6, 8, 10};
     if (quick) {
         shell_spacings = {2.0, 1.0, 0.5, 0.25};
         solid_layers = {2, 3, 4, 5};
@@ -229,20 +252,33 @@ int main(int argc, char** argv) {
     std::printf(
         "shell vs solid, seed cantilever 10 x 10 x 2 m, E 1e6, nu 0.4, rho 1000, V0 0.01 m/s,\n"
         "dt = 0.9 x stable step, %.1f s simulated per run, 1 thread; wall = build + "
-        "step estimate + run\n\n",
+        "step estimate + run, fastest of repeats adding up to 0.5 s\n\n",
         duration);
+    // Short runs are repeated until they add up to half a second and the fastest one is kept:
+    // the machine is shared, and a millisecond run is otherwise mostly noise.
+    const auto fastest = [](const std::function<Run()>& run) {
+        Run best = run();
+        double total = best.wall;
+        while (total < 0.5) {
+            const Run again = run();
+            total += again.wall;
+            if (again.wall < best.wall) best = again;
+        }
+        return best;
+    };
     std::vector<Run> shell, solid;
     for (double dx : shell_spacings)
-        shell.push_back(shell_run(dx));
+        shell.push_back(fastest([dx] { return shell_run(dx); }));
     for (int layers : solid_layers)
-        solid.push_back(solid_run(layers));
+        solid.push_back(fastest([layers] { return solid_run(layers); }));
 
     std::FILE* csv = std::fopen(csv_path.c_str(), "w");
     if (!csv) {
         std::fprintf(stderr, "cannot write %s\n", csv_path.c_str());
         return 1;
     }
-    std::fprintf(csv, "model,resolution,spacing_m,masters,dt_s,steps,half_period_s,converged_s,"
+    std::fprintf(csv, "model,resolution,spacing_m,masters,dt_s,steps,half_period_s,"
+                      "tip_half_period_s,converged_s,"
                       "error_pct,wall_s,master_steps_per_s\n");
     struct Summary {
         Richardson r;
@@ -254,18 +290,19 @@ int main(int argc, char** argv) {
         s.r = richardson(runs);
         for (Run& run : runs)
             run.error = std::fabs(run.half_period / s.r.converged - 1.0);
-        std::printf("%-6s %-10s %8s %8s %10s %7s %10s %9s %8s %12s\n", "model", "resolution",
-                    "dx (m)", "masters", "dt (s)", "steps", "T/2 (s)", "error %", "wall (s)",
-                    "master-st/s");
+        std::printf("%-6s %-10s %8s %8s %10s %7s %10s %10s %9s %8s %12s\n", "model", "resolution",
+                    "dx (m)", "masters", "dt (s)", "steps", "T/2 (s)", "tip T/2", "error %",
+                    "wall (s)", "master-st/s");
         for (const Run& run : runs) {
             const double rate = static_cast<double>(run.masters) * run.steps / run.wall;
-            std::printf("%-6s %-10s %8.4f %8d %10.3e %7lld %10.5f %9.4f %8.3f %12.3e\n",
+            std::printf("%-6s %-10s %8.4f %8d %10.3e %7lld %10.5f %10.5f %9.4f %8.3f %12.3e\n",
                         run.model.c_str(), run.resolution.c_str(), run.spacing, run.masters, run.dt,
-                        run.steps, run.half_period, 100 * run.error, run.wall, rate);
-            std::fprintf(csv, "%s,%s,%.6g,%d,%.6e,%lld,%.6f,%.6f,%.4f,%.4f,%.4e\n",
+                        run.steps, run.half_period, run.tip_half_period, 100 * run.error, run.wall,
+                        rate);
+            std::fprintf(csv, "%s,%s,%.6g,%d,%.6e,%lld,%.6f,%.6f,%.6f,%.4f,%.4f,%.4e\n",
                          run.model.c_str(), run.resolution.c_str(), run.spacing, run.masters,
-                         run.dt, run.steps, run.half_period, s.r.converged, 100 * run.error,
-                         run.wall, rate);
+                         run.dt, run.steps, run.half_period, run.tip_half_period, s.r.converged,
+                         100 * run.error, run.wall, rate);
         }
         s.one = time_to_error(runs, 0.01);
         s.tenth = time_to_error(runs, 0.001);

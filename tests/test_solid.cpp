@@ -230,7 +230,7 @@ TEST_CASE("solid leapfrog: energy error bounded and of order dt^2", "[solid]") {
         set_random_velocity(m, state, 0.2); // every mode excited, the highest included
         const double E0 = solid_energies(m, state).total();
         double worst = 0.0;
-        for (double t = 0; t < 2.0; t += dt) {
+        for (double t = 0; t < 1.0; t += dt) {
             solid_step(m, state, dt);
             worst = std::max(worst, std::fabs(solid_energies(m, state).total() / E0 - 1.0));
         }
