@@ -306,18 +306,6 @@ void check_settings(const Model& model, const StaticSettings& settings) {
             "use the relaxation method");
 }
 
-// Loads act at their final value: move the state's time to the end of the last ramp.
-void move_to_final_loads(const Model& model, State& state) {
-    for (const Load& load : model.loads)
-        state.time = std::max(state.time, load.ramp.start + load.ramp.duration);
-}
-
-void zero_velocities(State& state) {
-    std::fill(state.velocity.begin(), state.velocity.end(), 0.0);
-    std::fill(state.angular_velocity.begin(), state.angular_velocity.end(), 0.0);
-    std::fill(state.theta_rate.begin(), state.theta_rate.end(), 0.0);
-}
-
 constexpr int max_load_cuts = 12;
 constexpr int iterations_per_increment = 25;
 constexpr int line_search_halvings = 10;

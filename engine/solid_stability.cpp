@@ -1,26 +1,13 @@
 #include "solid_stability.hpp"
 
+#include "lanczos.hpp"
 #include "solid_step.hpp"
 
-#include <Eigen/Eigenvalues>
-
 #include <cmath>
-#include <cstdint>
 #include <stdexcept>
 #include <vector>
 
 namespace hmps {
-
-namespace {
-
-double dot(const std::vector<double>& a, const std::vector<double>& b) {
-    double sum = 0;
-    for (std::size_t k = 0; k < a.size(); ++k)
-        sum += a[k] * b[k];
-    return sum;
-}
-
-} // namespace
 
 double solid_highest_frequency(const SolidModel& model, int iterations) {
     const std::size_t size = 3 * static_cast<std::size_t>(model.masters);
@@ -28,45 +15,16 @@ double solid_highest_frequency(const SolidModel& model, int iterations) {
     for (int i = 0; i < model.masters; ++i)
         for (int a = 0; a < 3; ++a)
             weight[3 * i + a] = std::sqrt(model.inverse_mass[i]);
-    // Deterministic start with every free coordinate present (a fixed linear congruence).
-    std::vector<double> v(size), previous(size, 0.0), w(size), y(size);
-    std::vector<double> scratch(9 * static_cast<std::size_t>(model.slaves));
-    std::uint64_t seed = 0x2545F4914F6CDD1DULL;
-    for (std::size_t a = 0; a < size; ++a) {
-        seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
-        v[a] = weight[a] > 0 ? static_cast<double>(seed >> 11) * 0x1.0p-53 - 0.5 : 0.0;
-    }
-    const double start_norm = std::sqrt(dot(v, v));
-    if (start_norm == 0.0) return 0.0; // everything fixed
-    for (double& x : v)
-        x /= start_norm;
-
-    std::vector<double> alpha, beta;
-    double beta_previous = 0.0;
-    for (int j = 0; j < iterations; ++j) {
-        for (std::size_t a = 0; a < size; ++a)
-            y[a] = weight[a] * v[a];
-        solid_rest_stiffness_apply(model, y, w, scratch);
-        for (std::size_t a = 0; a < size; ++a)
-            w[a] *= weight[a];
-        const double a = dot(w, v);
-        for (std::size_t k = 0; k < size; ++k)
-            w[k] -= a * v[k] + beta_previous * previous[k];
-        alpha.push_back(a);
-        const double b = std::sqrt(dot(w, w));
-        if (b < 1e-12 * std::fabs(a)) break; // invariant subspace found: the Ritz values are exact
-        beta.push_back(b);
-        previous.swap(v);
-        for (std::size_t k = 0; k < size; ++k)
-            v[k] = w[k] / b;
-        beta_previous = b;
-    }
-    const int k = static_cast<int>(alpha.size());
-    Eigen::VectorXd diagonal = Eigen::Map<Eigen::VectorXd>(alpha.data(), k);
-    Eigen::VectorXd off_diagonal = Eigen::Map<Eigen::VectorXd>(beta.data(), k - 1);
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver;
-    solver.computeFromTridiagonal(diagonal, off_diagonal, Eigen::EigenvaluesOnly);
-    return std::sqrt(std::max(0.0, solver.eigenvalues().maxCoeff()));
+    std::vector<double> y(size), scratch(9 * static_cast<std::size_t>(model.slaves));
+    // M^-1/2 K M^-1/2 v with K the exact stiffness at rest.
+    return std::sqrt(lanczos_largest_eigenvalue(
+        weight, iterations, [&](const std::vector<double>& v, std::vector<double>& w) {
+            for (std::size_t a = 0; a < size; ++a)
+                y[a] = weight[a] * v[a];
+            solid_rest_stiffness_apply(model, y, w, scratch);
+            for (std::size_t a = 0; a < size; ++a)
+                w[a] *= weight[a];
+        }));
 }
 
 double solid_stable_time_step(const SolidModel& model) {

@@ -68,4 +68,10 @@ void finish_state_edit(const Model& model, State& state) {
     compute_forces(model, state);
 }
 
+void zero_velocities(State& state) {
+    std::fill(state.velocity.begin(), state.velocity.end(), 0.0);
+    std::fill(state.angular_velocity.begin(), state.angular_velocity.end(), 0.0);
+    std::fill(state.theta_rate.begin(), state.theta_rate.end(), 0.0);
+}
+
 } // namespace hmps

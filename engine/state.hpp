@@ -47,6 +47,9 @@ struct State {
 // At rest in the reference configuration, forces computed.
 State make_rest_state(const Model& model);
 
+// Zeroes velocities, angular velocities and theta rates (a state at rest).
+void zero_velocities(State& state);
+
 // Directors from theta (small model); zeroes velocities of fixed degrees of freedom and
 // recomputes forces. Call after editing a state by hand.
 void finish_state_edit(const Model& model, State& state);

@@ -268,9 +268,7 @@ class Relaxation {
     }
 
     void zero_velocities() {
-        std::fill(state_.velocity.begin(), state_.velocity.end(), 0.0);
-        std::fill(state_.angular_velocity.begin(), state_.angular_velocity.end(), 0.0);
-        std::fill(state_.theta_rate.begin(), state_.theta_rate.end(), 0.0);
+        hmps::zero_velocities(state_);
     }
 
     void save() {
@@ -324,6 +322,11 @@ constexpr long long stall_window = 50000;
 
 } // namespace
 
+void move_to_final_loads(const Model& model, State& state) {
+    for (const Load& load : model.loads)
+        state.time = std::max(state.time, load.ramp.start + load.ramp.duration);
+}
+
 void compute_static_forces(const Model& model, State& state, double load_factor) {
     kernel::slave_pass(model, state);
     kernel::gather_pass(model, state, 0.0);
@@ -352,8 +355,7 @@ StaticResult relax_to_static(const Model& model, State& state, const StaticSetti
         throw std::invalid_argument("static solve: max_steps must be at least 1");
     if (settings.load_steps < 1)
         throw std::invalid_argument("static solve: load_steps must be at least 1");
-    for (const Load& load : model.loads)
-        state.time = std::max(state.time, load.ramp.start + load.ramp.duration);
+    move_to_final_loads(model, state);
 
     StaticResult result;
     Relaxation relaxation(model, state);

@@ -48,6 +48,10 @@ double static_residual(const Model& model, const State& state);
 // Throws std::invalid_argument for a non-positive tolerance, step budget or load step count.
 StaticResult relax_to_static(const Model& model, State& state, const StaticSettings& settings);
 
+// Loads act at their final value in a static solve: moves the state's time to the end of the
+// last load ramp.
+void move_to_final_loads(const Model& model, State& state);
+
 // Internal forces plus the loads at load_factor times their final value (state.force and
 // state.director_force; state.external_force and external_director_force scaled likewise).
 void compute_static_forces(const Model& model, State& state, double load_factor);
