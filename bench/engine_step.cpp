@@ -1,6 +1,8 @@
 // Per-step time of the bare engine on the seed's cantilever (dx = 0.125 m, 6561 masters), one
 // thread: the number bench/feature_cost compares between this engine and an older one. It uses
 // only the engine API both have, so the same source builds against either.
+#include "seed_cantilever.hpp"
+
 #include "engine/geometry.hpp"
 #include "engine/initial.hpp"
 #include "engine/integrator.hpp"
@@ -11,15 +13,7 @@
 
 int main() {
     using namespace hmps;
-    const ShellGeometry geometry = make_rectangle({10.0, 10.0, 0.125});
-    ModelSettings settings;
-    settings.thickness = 2.0;
-    settings.material = {1.0e6, 0.4, 1000.0};
-    settings.rotations = Rotations::small;
-    settings.support.assign(geometry.masters(), Support::free);
-    for (int i : select_edge(geometry, Edge::x_min))
-        settings.support[i] = Support::clamp;
-    const Model model = build_model(geometry, settings);
+    const Model model = bench::seed_cantilever(0.125);
     State state = make_rest_state(model);
     set_cantilever_mode(model, state, 0.0, 10.0, 0.01);
     const double dt = 0.9 * stable_time_step(model);

@@ -5,7 +5,10 @@
 // extrapolated along the line through the nearest two, and then marked so). One thread.
 //
 // Usage: nice ./build/hmps_shell_vs_solid [--quick] [csv path]
-//        (default csv: bench/results/shell_vs_solid.csv, relative to the working directory)
+//        (default csv: bench/results/shell_vs_solid.csv, with --quick out/shell_vs_solid_quick.csv,
+//        relative to the working directory, so a quick run never replaces the committed results)
+#include "seed_cantilever.hpp"
+
 #include "engine/diagnostics.hpp"
 #include "engine/geometry.hpp"
 #include "engine/initial.hpp"
@@ -21,6 +24,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -29,11 +33,12 @@ namespace {
 
 using namespace hmps;
 
-constexpr double length = 10.0, width = 10.0, thickness = 2.0, tip_velocity = 0.01;
+constexpr double length = bench::seed_length, width = bench::seed_width,
+                 thickness = bench::seed_thickness, tip_velocity = bench::seed_tip_velocity;
 // s: four zero crossings of the tip, about 4.8 s apart, as the scene scenes/cantilever.toml
 // runs (averaging three half periods damps the beat of the higher modes the start excites).
 constexpr double duration = 20.0;
-const Material material{1.0e6, 0.4, 1000.0};
+const Material material{1.0e6, 0.4, 1000.0}; // the solid's; the shell's is seed_cantilever's
 
 struct Run {
     std::string model, resolution;
@@ -77,15 +82,7 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 // The wall time covers everything the answer needs: model, stable step, the run.
 Run shell_run(double spacing) {
     const auto start = std::chrono::steady_clock::now();
-    const ShellGeometry geometry = make_rectangle({length, width, spacing});
-    ModelSettings settings;
-    settings.thickness = thickness;
-    settings.material = material;
-    settings.rotations = Rotations::small;
-    settings.support.assign(geometry.masters(), Support::free);
-    for (int i : select_edge(geometry, Edge::x_min))
-        settings.support[i] = Support::clamp;
-    const Model model = build_model(geometry, settings);
+    const Model model = bench::seed_cantilever(spacing);
     State state = make_rest_state(model);
     set_cantilever_mode(model, state, 0.0, length, tip_velocity);
     const double dt = 0.9 * stable_time_step(model);
@@ -235,12 +232,16 @@ double log_slope(const std::vector<Run>& runs, const std::function<double(const 
 
 int main(int argc, char** argv) {
     bool quick = false;
-    std::string csv_path = "bench/results/shell_vs_solid.csv";
+    std::string csv_path;
     for (int k = 1; k < argc; ++k) {
         if (std::strcmp(argv[k], "--quick") == 0)
             quick = true;
         else
             csv_path = argv[k];
+    }
+    if (csv_path.empty()) {
+        csv_path = quick ? "out/shell_vs_solid_quick.csv" : "bench/results/shell_vs_solid.csv";
+        if (quick) std::filesystem::create_directories("out");
     }
     omp_set_num_threads(1);
     std::vector<double> shell_spacings = {2.5, 2.0, 1.25, 1.0, 0.5, 1.0 / 3.0, 0.25, 0.125};

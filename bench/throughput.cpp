@@ -7,6 +7,8 @@
 //   hmps_throughput [--masters N,...] [--threads T,...] [--work W] [--repeats R] [--csv FILE]
 //
 // --masters takes approximate master counts (the plate is n x n with n = round(sqrt(N))).
+#include "seed_cantilever.hpp"
+
 #include "engine/geometry.hpp"
 #include "engine/initial.hpp"
 #include "engine/integrator.hpp"
@@ -84,15 +86,7 @@ int main(int argc, char** argv) {
     for (long wanted : masters_wanted) {
         const long side = std::max(2L, std::lround(std::sqrt(static_cast<double>(wanted))));
         const double spacing = 10.0 / static_cast<double>(side - 1);
-        const ShellGeometry geometry = make_rectangle({10.0, 10.0, spacing});
-        ModelSettings settings;
-        settings.thickness = 2.0;
-        settings.material = {1.0e6, 0.4, 1000.0};
-        settings.rotations = Rotations::small;
-        settings.support.assign(geometry.masters(), Support::free);
-        for (int i : select_edge(geometry, Edge::x_min))
-            settings.support[i] = Support::clamp;
-        const Model model = build_model(geometry, settings);
+        const Model model = bench::seed_cantilever(spacing);
         const double dt = 0.9 * formula_time_step(model);
         const long steps = std::clamp(static_cast<long>(work / model.masters), 10L, 20000L);
         for (long threads : thread_counts) {
