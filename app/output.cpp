@@ -40,7 +40,9 @@ std::string summary_json(const RunSummary& s) {
     json.key("spacing_requested").value(s.spacing_requested);
     json.key("geometry").value(s.geometry);
     json.key("cells");
-    if (s.cells[0] > 0) // rectangles only
+    if (s.cells[2] > 0) // blocks
+        json.begin_array().value(s.cells[0]).value(s.cells[1]).value(s.cells[2]).end_array();
+    else if (s.cells[0] > 0) // rectangles
         json.begin_array().value(s.cells[0]).value(s.cells[1]).end_array();
     else
         json.null();

@@ -25,8 +25,8 @@ constexpr Limit at_most(double value) {
 constexpr std::string_view geometry_choices[] = {"rectangle", "cylinder", "sphere_cap",
                                                  "hemisphere", "mesh"};
 constexpr std::string_view rotation_choices[] = {"small", "finite"};
-constexpr std::string_view initial_choices[] = {"rest",   "cantilever_mode", "uniform",
-                                                "spin",   "random",          "checkerboard"};
+constexpr std::string_view initial_choices[] = {"rest", "cantilever_mode", "uniform",
+                                                "spin", "random",          "checkerboard"};
 constexpr std::string_view support_choices[] = {"clamp",    "pin",       "free",
                                                 "symmetry", "diaphragm", "prescribed"};
 constexpr std::string_view hold_choices[] = {"pin", "clamp"};
@@ -34,6 +34,8 @@ constexpr std::string_view load_choices[] = {"gravity", "surface", "pressure",
                                              "point",   "line",    "moment"};
 constexpr std::string_view obstacle_choices[] = {"plane", "sphere", "box", "cylinder"};
 constexpr std::string_view edge_choices[] = {"x-", "x+", "y-", "y+"};
+constexpr std::string_view solid_geometry_choices[] = {"block"};
+constexpr std::string_view face_choices[] = {"x-", "x+", "y-", "y+", "z-", "z+"};
 constexpr std::string_view field_choices[] = {"none",
                                               "displacement",
                                               "vertical_displacement",
@@ -211,6 +213,30 @@ const KeySpec scene_keys[] = {
      .presence = Presence::defaulted,
      .default_value = "0.0",
      .description = "Angle of the placement rotation R about `rotate_axis` (right-handed)."},
+    {.path = "solid.geometry",
+     .kind = ValueKind::choice,
+     .presence = Presence::defaulted,
+     .default_value = "\"block\"",
+     .choices = solid_geometry_choices,
+     .rule = "a scene has exactly one of [shell] and [solid]",
+     .description = "A 3-D particle solid instead of a shell (thick parts): `block` the box "
+                    "[0, size_x] x [0, size_y] x [0, size_z], masters on a lattice through the "
+                    "thickness too, St.Venant-Kirchhoff energy. It takes [material], [time], "
+                    "[checks], [output], [scene] duration, clamps by `face`, [initial] `rest`, "
+                    "`uniform` or `cantilever_mode`, and probes at [x, y, z]; the [shell] "
+                    "tables ([model], [[load]], [damping], contact, static) are shell-only."},
+    {.path = "solid.size",
+     .kind = ValueKind::vec3,
+     .unit = "m",
+     .min = above(0),
+     .description = "Block side lengths `[size_x, size_y, size_z]`."},
+    {.path = "solid.spacing",
+     .unit = "m",
+     .min = above(0),
+     .rule = "<= min(solid.size)",
+     .description = "Requested master spacing; rounded per axis to the nearest spacing that "
+                    "divides that side (the summary reports the smallest actual one). The cost "
+                    "grows as spacing^-4 (masters ~ spacing^-3, steps ~ 1/spacing)."},
     {.path = "material.young", .unit = "Pa", .min = above(0), .description = "Young's modulus E."},
     {.path = "material.poisson",
      .unit = "-",
@@ -681,6 +707,14 @@ const KeySpec constraint_keys[] = {
     plane_point_key,
     plane_normal_key,
     at_key,
+    {.path = "face",
+     .kind = ValueKind::choice,
+     .presence = Presence::alternative,
+     .choices = face_choices,
+     .rule = "[solid] scenes only, where it is the selection",
+     .only_for = "clamp",
+     .description = "Face of a [solid] block: `x-` is x = 0, `x+` is x = size_x, likewise y and "
+                    "z. A [solid] constraint is a `clamp` of a face (its masters fixed)."},
     {.path = "normal",
      .kind = ValueKind::vec3,
      .unit = "-",
@@ -766,7 +800,8 @@ const KeySpec load_keys[] = {
      .kind = ValueKind::vec3,
      .unit = "N m",
      .only_for = "moment",
-     .description = "Total moment, fixed in space, shared by the selected masters in proportion to their tributary areas (uniform per length along an edge)."},
+     .description = "Total moment, fixed in space, shared by the selected masters in proportion to "
+                    "their tributary areas (uniform per length along an edge)."},
     only_for(edge_key, concentrated),
     only_for(box_key, concentrated),
     only_for(box_min_key, concentrated),
@@ -866,8 +901,8 @@ const KeySpec probe_keys[] = {
                     "master nearest to it."},
 };
 
-const KeyTable scene_table{"", "Scene tables (`[scene]`, `[shell]`, ...): keys as `table.key`.",
-                           scene_keys};
+const KeyTable scene_table{
+    "", "Scene tables (`[scene]`, `[shell]` or `[solid]`, ...): keys as `table.key`.", scene_keys};
 const KeyTable constraint_table{
     "constraint",
     "Each `[[constraint]]` entry. Entries apply in order; a later `clamp`, `pin` or `free` entry "

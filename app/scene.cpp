@@ -424,6 +424,12 @@ class KnownKeyCheck {
         const std::string shown = join_path(shown_prefix, path);
         const KeySpec* spec = find_key(keys, path);
         const bool is_table = is_key_prefix(keys, path);
+        if (!spec && !is_table && path.starts_with("solid.")) {
+            const std::string shell_path = "shell." + path.substr(6);
+            if (find_key(keys, shell_path) || is_key_prefix(keys, shell_path))
+                locator_.fail(shown, key_source, "is a [shell] key, not used by a [solid]",
+                              "only with [shell]; [solid] keys: " + keys_below(keys, "solid"));
+        }
         if (!spec && !is_table) {
             const std::string suggestion = closest_key(keys, path);
             const std::string where_allowed =
@@ -473,6 +479,18 @@ Edge edge_of(std::size_t choice) {
     return edges[choice];
 }
 
+BlockFace face_of(std::size_t choice) {
+    constexpr BlockFace faces[] = {BlockFace::x_min, BlockFace::x_max, BlockFace::y_min,
+                                   BlockFace::y_max, BlockFace::z_min, BlockFace::z_max};
+    return faces[choice];
+}
+
+// What a [solid] scene takes instead of a shell-only setting.
+constexpr const char* solid_tables =
+    "only with [shell]; a [solid] scene takes [scene] (run in time), [solid], [material], "
+    "[time], [checks], [output], [initial], [[constraint]] (clamped faces), [[probe]], "
+    "[render], [camera]";
+
 // render.field's choices in registry order: "none", then one per engine field.
 std::optional<Field> field_of(std::size_t choice) {
     constexpr Field fields[] = {Field::displacement,
@@ -513,14 +531,23 @@ class SceneReader {
         KnownKeyCheck(locator_).check_scene(root_);
         Scene scene;
         scene.file = locator_.file();
+        const bool solid = solid_scene();
+        if (solid) reject_shell_settings();
         read_scene(scene);
-        read_shell(scene);
+        if (solid)
+            read_solid(scene);
+        else
+            read_shell(scene);
         read_material(scene);
-        read_model(scene);
+        if (!solid) read_model(scene);
         read_stepping(scene);
-        read_constraints(scene);
-        read_loads(scene);
-        read_damping_and_contact(scene);
+        if (solid) {
+            read_solid_constraints(scene);
+        } else {
+            read_constraints(scene);
+            read_loads(scene);
+            read_damping_and_contact(scene);
+        }
         read_initial(scene);
         read_probes(scene);
         read_render(scene.render);
@@ -529,6 +556,85 @@ class SceneReader {
     }
 
   private:
+    // True for a [solid] scene; exactly one of [shell] and [solid] is required.
+    bool solid_scene() const {
+        const toml::node* shell = root_.get("shell");
+        const toml::node* solid = root_.get("solid");
+        const std::string allowed = "exactly one of [shell] (a surface) and [solid] (a 3-D block)";
+        if (shell && solid)
+            locator_.fail("solid", solid->source(), "the scene has a [shell] too", allowed);
+        if (!shell && !solid)
+            throw InputError(locator_.where("shell", root_.source()) +
+                             ": shell: missing: the scene has neither [shell] nor [solid]; "
+                             "allowed: " +
+                             allowed);
+        return solid != nullptr;
+    }
+
+    // The shell's own tables and entries have no meaning for a block.
+    void reject_shell_settings() const {
+        for (const char* table : {"model", "damping", "contact", "self_contact", "static"})
+            if (const toml::table* keys = root_[table].as_table())
+                for (auto&& [key, node] : *keys)
+                    locator_.fail(std::string(table) + "." + std::string(key.str()), key.source(),
+                                  "is a [shell] setting, not used by a [solid]", solid_tables);
+        for (const char* array : {"load", "obstacle"})
+            if (const toml::array* entries = root_[array].as_array(); entries && !entries->empty())
+                locator_.fail(std::string(array) + "[0]", entries->get(0)->source(),
+                              "[[" + std::string(array) +
+                                  "]] is a [shell] entry, not used by a "
+                                  "[solid]",
+                              solid_tables);
+        if (const toml::node* node = root_.at_path("scene.static").node();
+            node && node->value_or(false))
+            locator_.fail("scene.static", node->source(),
+                          "a [solid] scene runs in time (no static solve yet)", solid_tables);
+    }
+
+    void read_solid(Scene& scene) {
+        keys_.choice("solid.geometry"); // "block", the only one so far
+        SolidSceneSpec solid;
+        std::ranges::copy(keys_.vector<3>("solid.size"), solid.size);
+        solid.spacing = keys_.number("solid.spacing");
+        const double shortest = std::min({solid.size[0], solid.size[1], solid.size[2]});
+        if (solid.spacing > shortest)
+            keys_.fail("solid.spacing",
+                       format_number(solid.spacing) + " m is larger than the block's shortest side",
+                       "<= min(solid.size) = " + format_number(shortest) + " (m)");
+        scene.solid = solid;
+    }
+
+    // A block is held by clamped faces: `type = "clamp"` and `face`, nothing else.
+    void read_solid_constraints(Scene& scene) {
+        const toml::array* entries = root_["constraint"].as_array();
+        if (!entries) return;
+        const KeyTable& keys = constraint_key_table();
+        const std::string face_rule = allowed_values(key_spec(keys, "face"));
+        for (std::size_t i = 0; i < entries->size(); ++i) {
+            const std::string label = "constraint[" + std::to_string(i) + "]";
+            const toml::table& table = *entries->get(i)->as_table();
+            TableReader entry(locator_, table, keys, label);
+            const std::string_view type = key_spec(keys, "type").choices[entry.choice("type")];
+            if (type != "clamp")
+                entry.fail("type", "\"" + std::string(type) + "\" is a [shell] constraint",
+                           "\"clamp\" with a face in a [solid] scene");
+            for (const char* key : {"edge", "box", "plane", "at"})
+                if (entry.has(key))
+                    entry.fail(key, "is a [shell] selection, not used by a [solid]",
+                               "face = \"x-\", \"x+\", \"y-\", \"y+\", \"z-\" or \"z+\" in "
+                               "a [solid] scene");
+            check_variant_keys(&table, keys, "", label, "type", type, "constraint type");
+            if (!entry.has("face"))
+                locator_.fail(label, table.source(), "gives no face", face_rule);
+            ConstraintSpec constraint;
+            constraint.label = label;
+            constraint.location = locator_.where(label, table.source());
+            constraint.kind = ConstraintKind::clamp;
+            constraint.selection.face = face_of(entry.choice("face", type));
+            scene.constraints.push_back(constraint);
+        }
+    }
+
     void read_scene(Scene& scene) {
         const std::optional<std::string> name = keys_.optional_text("scene.name");
         scene.name = name.value_or(std::filesystem::path(locator_.file()).stem().string());
@@ -707,6 +813,9 @@ class SceneReader {
     Selection read_selection(const Scene& scene, TableReader& entry, const toml::table& table,
                              const std::string& label, std::string_view variant) {
         const std::string rule(key_spec(constraint_key_table(), "box").rule);
+        if (entry.has("face"))
+            entry.fail("face", "selects a face of a [solid] block; this scene has a [shell]",
+                       "edge, box, plane or at");
         std::vector<std::string> given;
         for (const char* key : {"edge", "box", "plane", "at"})
             if (entry.has(key)) given.push_back(key);
@@ -937,10 +1046,13 @@ class SceneReader {
         const std::string_view type = type_spec.choices[keys_.choice("initial.type")];
         check_variant_keys(root_["initial"].as_table(), scene_key_table(), "initial", "", "type",
                            type, "initial type");
+        if (scene.solid && type != "rest" && type != "uniform" && type != "cantilever_mode")
+            keys_.fail("initial.type", "\"" + std::string(type) + "\" is a [shell] start",
+                       "\"rest\", \"uniform\" or \"cantilever_mode\" with [solid]");
         if (type == "rest") {
             scene.initial = RestStart{};
         } else if (type == "cantilever_mode") {
-            if (scene.shell.kind != GeometryKind::rectangle)
+            if (!scene.solid && scene.shell.kind != GeometryKind::rectangle)
                 keys_.fail(
                     "initial.type",
                     "\"cantilever_mode\" is the mode of a rectangular plate clamped at x = 0",
@@ -1000,6 +1112,9 @@ class SceneReader {
                                rule);
             const PointValue at = entry.point("at");
             if (at.components == 2) {
+                if (scene.solid)
+                    entry.fail("at", "[x, y] is a point of a [shell] rectangle",
+                               "[x, y, z] (m) in a [solid] block");
                 if (scene.shell.kind != GeometryKind::rectangle)
                     entry.fail("at", "[x, y] is a point of a rectangle", "[x, y, z] (m)");
                 const auto& p = at.value;
@@ -1061,7 +1176,9 @@ class SceneReader {
         // look-at checks below.
         std::array<double, 3> centre{scene.shell.translate[0], scene.shell.translate[1],
                                      scene.shell.translate[2]};
-        if (scene.shell.kind == GeometryKind::rectangle)
+        if (scene.solid)
+            centre = {scene.solid->size[0] / 2, scene.solid->size[1] / 2, scene.solid->size[2] / 2};
+        else if (scene.shell.kind == GeometryKind::rectangle)
             centre = {scene.size[0] / 2, scene.size[1] / 2, 0.0};
         std::ranges::copy(target.value_or(centre), camera.target);
 

@@ -6,6 +6,7 @@
 #include "engine/geometry.hpp"
 #include "engine/initial.hpp"
 #include "engine/model.hpp"
+#include "engine/solid_model.hpp"
 
 #include "render/renderer.hpp"
 
@@ -29,6 +30,7 @@ struct Selection {
     std::optional<Plane> plane;              // masters near the plane
     std::optional<std::array<double, 3>> at; // the nearest master
     bool at_on_plate = false;                // `at` was [x, y]: a rectangle's own plate coordinates
+    std::optional<BlockFace> face;           // [solid] blocks only
 };
 
 enum class ConstraintKind { clamp, pin, free, symmetry, diaphragm, prescribed };
@@ -78,6 +80,12 @@ struct ShellSpec {
     std::string location; // "FILE:LINE:COL" of shell.file, for mesh errors
 };
 
+// [solid]: a 3-D particle block instead of a shell.
+struct SolidSceneSpec {
+    double size[3] = {0, 0, 0}; // m
+    double spacing = 0.0;       // requested (m)
+};
+
 struct RestStart {};
 struct CantileverModeStart {
     double tip_velocity = 0.0; // m/s
@@ -93,9 +101,8 @@ struct SpinStart {
     double axis[3] = {0, 0, 1};                  // unit
     std::optional<std::array<double, 3>> center; // m; nullopt: reference bounding-box centre
 };
-using InitialCondition =
-    std::variant<RestStart, CantileverModeStart, UniformStart, SpinStart, RandomPerturbation,
-                 CheckerboardStart>;
+using InitialCondition = std::variant<RestStart, CantileverModeStart, UniformStart, SpinStart,
+                                      RandomPerturbation, CheckerboardStart>;
 
 // [render] and [camera]: how frames look and at which simulated times they are taken.
 struct RenderSettings {
@@ -122,14 +129,17 @@ struct Scene {
     StaticMethod static_method = StaticMethod::newton; // static.method
 
     ShellSpec shell;
+    // Set for a [solid] scene: then the shell's keys (shell, size, spacing, thickness, model,
+    // loads, damping, contact, static) are unused and its constraints are clamped faces.
+    std::optional<SolidSceneSpec> solid;
     double size[2] = {0, 0}; // rectangle side lengths (m)
     double spacing = 0.0;    // requested (m); 0 for meshes
     double thickness = 0.0;  // m
     Material material;
 
     Rotations rotations = Rotations::finite;
-    double theta_max = 0.0;                     // rad
-    std::optional<bool> rotary_inertia_scaling; // nullopt: "auto" (on when h < spacing)
+    double theta_max = 0.0;                         // rad
+    std::optional<bool> rotary_inertia_scaling;     // nullopt: "auto" (on when h < spacing)
     std::optional<bool> director_hourglass = false; // nullopt: "auto" (on when h < spacing)
 
     double safety = 0.0;        // fraction of the stable step

@@ -9,6 +9,8 @@
 #include "engine/initial.hpp"
 #include "engine/integrator.hpp"
 #include "engine/mesh_geometry.hpp"
+#include "engine/solid_initial.hpp"
+#include "engine/solid_stability.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -264,8 +266,8 @@ void apply_initial_condition(const Scene& scene, const ShellGeometry& geometry, 
                 try {
                     signs = checkerboard_signs(geometry);
                 } catch (const std::invalid_argument& error) {
-                    throw InputError(scene.file + ": initial.type = \"checkerboard\": " +
-                                     error.what());
+                    throw InputError(scene.file +
+                                     ": initial.type = \"checkerboard\": " + error.what());
                 }
                 set_checkerboard_velocity(model, state, signs, start.velocity);
             }
@@ -292,6 +294,9 @@ ShellGeometry build_geometry(const Scene& scene) {
 }
 
 Setup build_setup(const Scene& scene) {
+    if (scene.solid)
+        throw InputError(scene.file + ": solid: a [solid] scene has no shell to set up; "
+                                      "allowed: build_solid_setup() for it");
     ModelSettings settings;
     settings.thickness = scene.thickness;
     settings.material = scene.material;
@@ -342,6 +347,62 @@ Setup build_setup(const Scene& scene) {
         setup.probes.push_back(probe);
     }
     setup.dt_stable = stable_time_step(setup.model);
+    setup.dt = scene.safety * setup.dt_stable;
+    return setup;
+}
+
+SolidSetup build_solid_setup(const Scene& scene) {
+    if (!scene.solid)
+        throw InputError(scene.file + ": solid: missing; allowed: a scene with [solid]");
+    SolidSpec spec;
+    std::copy_n(scene.solid->size, 3, spec.size);
+    spec.spacing = scene.solid->spacing;
+    spec.material = scene.material;
+    for (const ConstraintSpec& constraint : scene.constraints)
+        spec.clamped.push_back(*constraint.selection.face);
+    SolidSetup setup;
+    try {
+        setup.model = build_solid_model(spec);
+    } catch (const std::invalid_argument& error) {
+        throw InputError(scene.file + ": " + error.what());
+    }
+    setup.state = make_solid_rest_state(setup.model);
+    std::visit(
+        [&](const auto& start) {
+            using Start = std::decay_t<decltype(start)>;
+            if constexpr (std::is_same_v<Start, CantileverModeStart>) {
+                // As for a rectangle: along x from the x- face over the block's length.
+                set_solid_cantilever_mode(setup.model, setup.state, 0.0, scene.solid->size[0],
+                                          start.tip_velocity);
+            } else if constexpr (std::is_same_v<Start, UniformStart>) {
+                set_solid_uniform_velocity(setup.model, setup.state, start.velocity);
+            } else if constexpr (!std::is_same_v<Start, RestStart>) {
+                // The reader accepts only rest, uniform and cantilever_mode with [solid].
+                throw std::logic_error("a [solid] scene with a shell's initial type");
+            }
+        },
+        scene.initial);
+
+    const SolidModel& model = setup.model;
+    for (const ProbeSpec& spec : scene.probes) {
+        Probe probe;
+        probe.name = spec.name;
+        double best = std::numeric_limits<double>::infinity();
+        for (int i = 0; i < model.masters; ++i) {
+            const double* x = &model.reference_position[3 * static_cast<std::size_t>(i)];
+            const double d = std::hypot(x[0] - spec.at[0], x[1] - spec.at[1], x[2] - spec.at[2]);
+            if (d < best) best = d, probe.master = i;
+        }
+        std::copy_n(&model.reference_position[3 * static_cast<std::size_t>(probe.master)], 3,
+                    probe.reference);
+        setup.probes.push_back(probe);
+    }
+    try {
+        setup.dt_stable = solid_stable_time_step(model);
+    } catch (const std::invalid_argument& error) {
+        throw InputError(scene.file + ": [[constraint]]: " + error.what() +
+                         "; allowed: clamps that leave some master free");
+    }
     setup.dt = scene.safety * setup.dt_stable;
     return setup;
 }

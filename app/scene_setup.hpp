@@ -4,6 +4,7 @@
 
 #include "scene.hpp"
 
+#include "engine/solid_step.hpp"
 #include "engine/state.hpp"
 
 #include <optional>
@@ -35,8 +36,20 @@ struct Setup {
 ShellGeometry build_geometry(const Scene& scene);
 
 // Throws InputError for inconsistencies only the built geometry reveals (a selection that
-// selects no master, settings build_model() rejects).
+// selects no master, settings build_model() rejects), and for a [solid] scene.
 Setup build_setup(const Scene& scene);
+
+// A [solid] scene's block, its initial state and probes, and its step.
+struct SolidSetup {
+    SolidModel model;
+    SolidState state; // the initial condition applied, forces computed
+    std::vector<Probe> probes;
+    double dt_stable = 0.0; // s
+    double dt = 0.0;        // scene.safety * dt_stable
+};
+
+// Throws InputError for a scene without [solid], or settings build_solid_model() rejects.
+SolidSetup build_solid_setup(const Scene& scene);
 
 // Why rotary inertia scaling is on or off: "auto: h < spacing" or "set in the scene".
 std::string rotary_inertia_reason(const Scene& scene, const Model& model);

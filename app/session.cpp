@@ -54,6 +54,11 @@ Session::Session(std::string scene_file, std::vector<std::string> overrides,
 Session::~Session() = default;
 
 void Session::build_run() {
+    // The renderer draws a shell's Model; a block has none yet.
+    if (scene_.solid)
+        throw InputError(scene_.file +
+                         ": solid: rendering a [solid] scene is not supported yet; allowed: "
+                         "hmps run (summary.json and timeseries.csv)");
     Setup setup = build_setup(scene_);
     RunSettings settings;
     settings.dt = setup.dt;

@@ -76,6 +76,55 @@ RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& fac
     return summary;
 }
 
+RunSummary summarize_run(const Scene& scene, const SolidRun& run, const RunFacts& facts) {
+    const SolidModel& model = run.model();
+    RunSummary summary;
+    summary.scene = scene.name;
+    summary.ok = facts.failure.empty();
+    summary.message = facts.failure;
+    summary.masters = model.masters;
+    summary.slaves = model.slaves;
+    summary.spacing = std::min({model.spacing[0], model.spacing[1], model.spacing[2]});
+    summary.spacing_requested = scene.solid->spacing;
+    summary.geometry = "block";
+    for (int k = 0; k < 3; ++k)
+        summary.cells[k] = model.counts[k] - 1;
+    summary.steps = run.state().step;
+    summary.dt = run.settings().dt;
+    summary.dt_stable = facts.dt_stable;
+    summary.safety = scene.safety;
+    summary.rotations = "none";
+    summary.rotary_inertia_reason = "no directors";
+    summary.threads = facts.threads;
+    summary.duration = facts.end_time;
+    summary.time_reached = run.state().time;
+    summary.wall_s = facts.wall_s;
+    summary.master_steps_per_s =
+        facts.wall_s > 0.0
+            ? static_cast<double>(model.masters) * static_cast<double>(summary.steps) / facts.wall_s
+            : 0.0;
+    summary.energy_rel_error_max = run.max_energy_error();
+    summary.energy_initial = run.initial_energy();
+    for (std::size_t p = 0; p < run.probes().size(); ++p) {
+        const Probe& probe = run.probes()[p];
+        const ProbeHistory& history = run.probe_history(p);
+        ProbeSummary entry;
+        entry.name = probe.name;
+        entry.master = probe.master;
+        std::copy(probe.reference, probe.reference + 3, entry.reference);
+        for (int a = 0; a < 3; ++a) {
+            const std::size_t k = 3 * static_cast<std::size_t>(probe.master) + a;
+            entry.displacement[a] = run.state().position[k] - model.reference_position[k];
+        }
+        entry.first_peak = first_peak(run.step_times(), history.displacement_z);
+        const ZeroCrossings crossings = zero_crossings(run.step_times(), history.displacement_z);
+        entry.half_period = crossings.half_period;
+        entry.zero_crossings = crossings.count;
+        summary.probes.push_back(entry);
+    }
+    return summary;
+}
+
 std::string summary_text(const RunSummary& s) {
     std::string text = s.scene + ": " + (s.ok ? "ok" : "FAILED: " + s.message) + "\n";
     const std::string cells =
@@ -84,11 +133,18 @@ std::string summary_text(const RunSummary& s) {
             : "";
     const std::string requested =
         s.spacing_requested > 0.0 ? " (requested " + format_number(s.spacing_requested) + ")" : "";
-    text += "  " + s.geometry + ", masters " + std::to_string(s.masters) + ", slaves " +
-            std::to_string(s.slaves) + cells + ", spacing " + format_number(s.spacing) + " m" +
-            requested + ", " + s.rotations + " rotations, rotary inertia " +
-            (s.rotary_inertia_scaling ? "scaled" : "not scaled") + " (" + s.rotary_inertia_reason +
-            ")" + (s.director_hourglass ? ", director hourglass control" : "") + "\n";
+    if (s.geometry == "block")
+        text += "  block (3-D solid), masters " + std::to_string(s.masters) + ", slaves " +
+                std::to_string(s.slaves) + ", " + std::to_string(s.cells[0]) + " x " +
+                std::to_string(s.cells[1]) + " x " + std::to_string(s.cells[2]) +
+                " cells, spacing " + format_number(s.spacing) + " m" + requested + "\n";
+    else
+        text += "  " + s.geometry + ", masters " + std::to_string(s.masters) + ", slaves " +
+                std::to_string(s.slaves) + cells + ", spacing " + format_number(s.spacing) + " m" +
+                requested + ", " + s.rotations + " rotations, rotary inertia " +
+                (s.rotary_inertia_scaling ? "scaled" : "not scaled") + " (" +
+                s.rotary_inertia_reason + ")" +
+                (s.director_hourglass ? ", director hourglass control" : "") + "\n";
     text += "  steps " + std::to_string(s.steps) + ", dt " + format_number(s.dt) + " s (" +
             format_number(s.safety) + " x stable " + format_number(s.dt_stable) + " s), t " +
             format_number(s.time_reached) +

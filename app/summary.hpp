@@ -5,6 +5,7 @@
 #include "probe_analysis.hpp"
 #include "run.hpp"
 #include "scene.hpp"
+#include "solid_run.hpp"
 
 #include <optional>
 #include <string>
@@ -37,8 +38,8 @@ struct RunSummary {
     int masters = 0, slaves = 0;
     double spacing = 0.0;           // actual: the smaller lattice step (m)
     double spacing_requested = 0.0; // m
-    std::string geometry;           // shell.geometry
-    int cells[2] = {0, 0};          // rectangles: lattice cells along x and y; else 0
+    std::string geometry;           // shell.geometry, or solid.geometry ("block")
+    int cells[3] = {0, 0, 0};       // rectangles: lattice cells along x and y; blocks x, y, z
     long long steps = 0;
     double dt = 0.0, dt_stable = 0.0, safety = 0.0;
     std::string rotations;
@@ -62,7 +63,7 @@ struct RunFacts {
     double end_time = 0.0;  // s
     double wall_s = 0.0;    // s spent stepping
     int threads = 1;
-    std::string failure;                        // empty when the run finished
+    std::string failure;                    // empty when the run finished
     std::optional<StaticResult> relaxation; // a static solve
     double static_tolerance = 0.0;
     bool static_linear = false;
@@ -70,6 +71,8 @@ struct RunFacts {
 };
 
 RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& facts);
+// A [solid] run: rotations "none" (no directors); facts.lattice and the static fields unused.
+RunSummary summarize_run(const Scene& scene, const SolidRun& run, const RunFacts& facts);
 
 // A few lines for people: size, cost, energy error, each probe's peak and half period.
 std::string summary_text(const RunSummary& summary);
