@@ -25,8 +25,8 @@ constexpr Limit at_most(double value) {
 constexpr std::string_view geometry_choices[] = {"rectangle", "cylinder", "sphere_cap",
                                                  "hemisphere", "mesh"};
 constexpr std::string_view rotation_choices[] = {"small", "finite"};
-constexpr std::string_view initial_choices[] = {"rest", "cantilever_mode", "uniform",
-                                                "spin", "random",          "checkerboard"};
+constexpr std::string_view initial_choices[] = {"rest",   "cantilever_mode", "uniform",
+                                                "spin",   "random",          "checkerboard"};
 constexpr std::string_view support_choices[] = {"clamp",    "pin",       "free",
                                                 "symmetry", "diaphragm", "prescribed"};
 constexpr std::string_view hold_choices[] = {"pin", "clamp"};

@@ -101,8 +101,9 @@ struct SpinStart {
     double axis[3] = {0, 0, 1};                  // unit
     std::optional<std::array<double, 3>> center; // m; nullopt: reference bounding-box centre
 };
-using InitialCondition = std::variant<RestStart, CantileverModeStart, UniformStart, SpinStart,
-                                      RandomPerturbation, CheckerboardStart>;
+using InitialCondition =
+    std::variant<RestStart, CantileverModeStart, UniformStart, SpinStart, RandomPerturbation,
+                 CheckerboardStart>;
 
 // [render] and [camera]: how frames look and at which simulated times they are taken.
 struct RenderSettings {

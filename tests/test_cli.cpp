@@ -496,3 +496,69 @@ TEST_CASE("a checkerboard on a triangle mesh is an input error", "[cli][stabilit
     CHECK_THAT(result.err, Contains("initial.type = \"checkerboard\"") &&
                                Contains("quadrilateral lattice"));
 }
+
+TEST_CASE("hmps run on a [solid] plate gives the solid engine's half period", "[cli][run][solid]") {
+    // The seed's plate as a block with 3 layers (spacing 1 m): bench/shell_vs_solid measures
+    // its tip half period as 4.52876 s (bench/results/shell_vs_solid.txt, the mean over the
+    // thickness); the probe follows the mid-layer master, within 0.1 % of it.
+    ScratchDirectory directory;
+    const std::string scene = std::string(HMPS_SOURCE_DIR) + "/scenes/thick_block.toml";
+    const std::string one = directory.file("one"), two = directory.file("two");
+    const CommandResult result =
+        run_hmps({"run", scene, "--set", "solid.spacing=1.0", "--out", one, "--threads", "1"});
+    INFO(result.err);
+    REQUIRE(result.exit_code == 0);
+    CHECK_THAT(result.out, Contains("block (3-D solid), masters 363") && Contains("probe tip"));
+    const Json summary = parse_json(read_text(one + "/summary.json"));
+    CHECK(summary["status"].string == "ok");
+    CHECK(summary["geometry"].string == "block");
+    CHECK(summary["masters"].number == 11 * 11 * 3);
+    REQUIRE(summary["cells"].array.size() == 3);
+    CHECK(summary["cells"].array[2].number == 2);
+    CHECK(summary["rotations"].string == "none");
+    CHECK(summary["dt"].number == Approx(0.9 * summary["dt_stable"].number));
+    CHECK(summary["steps"].number == std::ceil(20.0 / summary["dt"].number - 1e-9));
+    CHECK(summary["energy_rel_error_max"].number < 3e-3);
+    const Json& tip = summary["probes"]["tip"];
+    CHECK(tip["reference"].array[2].number == 1.0);
+    CHECK(tip["zero_crossings"].number == 4);
+    CHECK(tip["half_period_s"].number == Approx(4.52876).epsilon(1e-3));
+    // A thick plate is stiffer in shear than the shell at this resolution: the shell's
+    // converged 4.822 s is 6 % away, the solid's own converged 4.775 s 5 %.
+    CHECK(tip["first_peak"]["value"].number == Approx(0.0142).epsilon(0.02));
+    const std::vector<std::string> header = csv_header(read_text(one + "/timeseries.csv"));
+    for (const char* column : {"time", "kinetic", "strain", "total", "energy_rel_error", "linear_z",
+                               "angular_y", "tip_uz"})
+        CHECK(std::find(header.begin(), header.end(), column) != header.end());
+
+    const CommandResult parallel = run_hmps(
+        {"run", scene, "--set", "solid.spacing=1.0", "--out", two, "--threads", "2", "--quiet"});
+    REQUIRE(parallel.exit_code == 0);
+    CHECK(read_text(one + "/timeseries.csv") == read_text(two + "/timeseries.csv"));
+}
+
+TEST_CASE("a [solid] scene that steps unstably exits 3; drawing it is a one-line error",
+          "[cli][solid][errors]") {
+    ScratchDirectory directory;
+    const std::string scene = std::string(HMPS_SOURCE_DIR) + "/scenes/thick_block.toml";
+    const CommandResult unstable = run_hmps({"run", scene, "--set", "solid.spacing=1.0", "--set",
+                                             "time.safety=1.5", "--out", directory.file("out")});
+    CHECK(unstable.exit_code == 3);
+    CHECK_THAT(unstable.err, Contains("numerical failure: step ") && Contains("time.safety"));
+    CHECK(parse_json(read_text(directory.file("out") + "/summary.json"))["status"].string ==
+          "failed");
+
+    for (const std::vector<std::string>& command :
+         {std::vector<std::string>{"record", scene, "-o", directory.file("m.mp4")},
+          std::vector<std::string>{"snapshot", scene, "--time", "0", "-o", directory.file("s.png")},
+          std::vector<std::string>{"render", scene, "--frames", directory.file("frames")}}) {
+        const CommandResult result = run_hmps(command);
+        check_one_line_error(result);
+        CHECK_THAT(result.err, Contains("thick_block.toml: solid: rendering a [solid] scene is "
+                                        "not supported yet"));
+    }
+    const CommandResult vtk =
+        run_hmps({"run", scene, "--vtk", directory.file("vtk"), "--out", directory.file("o")});
+    check_one_line_error(vtk);
+    CHECK_THAT(vtk.err, Contains("--vtk") && Contains("[solid]"));
+}

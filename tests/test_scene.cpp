@@ -913,3 +913,88 @@ TEST_CASE("overrides from --set reach the new keys, array entries included", "[s
     CHECK_THAT(input_error(text, {"load[0].forse=[0, 0, 1]"}).message,
                Contains("did you mean load[0].force"));
 }
+
+TEST_CASE("the thick_block scene reads as a [solid] block clamped on its x- face",
+          "[scene][solid]") {
+    const Scene scene = load_scene(std::string(HMPS_SOURCE_DIR) + "/scenes/thick_block.toml");
+    REQUIRE(scene.solid);
+    CHECK(scene.solid->size[0] == 10.0);
+    CHECK(scene.solid->size[2] == 2.0);
+    CHECK(scene.solid->spacing == 0.5);
+    CHECK(scene.material.poisson == 0.4);
+    REQUIRE(scene.constraints.size() == 1);
+    CHECK(scene.constraints[0].kind == ConstraintKind::clamp);
+    CHECK(scene.constraints[0].selection.face == BlockFace::x_min);
+    CHECK(std::holds_alternative<CantileverModeStart>(scene.initial));
+    REQUIRE(scene.probes.size() == 1);
+    CHECK(scene.probes[0].at[2] == 1.0);
+
+    const SolidSetup setup = build_solid_setup(scene);
+    CHECK(setup.model.masters == 21 * 21 * 5);
+    CHECK(setup.dt == Approx(0.9 * setup.dt_stable));
+    CHECK(setup.probes[0].reference[0] == 10.0);
+    for (int i : solid_face_masters(setup.model, BlockFace::x_min))
+        CHECK(setup.model.fixed[i] == 1);
+    CHECK_THROWS_WITH(build_setup(scene), Contains("thick_block.toml: solid: "));
+}
+
+TEST_CASE("a [solid] scene's errors name the file, line:column and key, and what is allowed",
+          "[scene][solid][errors]") {
+    const std::string block = source_file("scenes/thick_block.toml");
+    SECTION("both [shell] and [solid]") {
+        const std::string text = block + "\n[shell]\nthickness = 1.0\n";
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "[solid]", "solid: the scene has a [shell] too");
+    }
+    SECTION("neither") {
+        const Attempt attempt =
+            input_error("[material]\nyoung = 1.0e6\npoisson = 0.3\ndensity = 1000.0\n");
+        CHECK_THAT(attempt.message, Contains(attempt.path + ":1:1: shell: missing") &&
+                                        Contains("neither [shell] nor [solid]") &&
+                                        Contains("allowed"));
+    }
+    SECTION("a shell key under [solid]") {
+        const std::string text = replaced(block, "spacing = 0.5", "spacing = 0.5\nthickness = 2.0");
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "thickness", "solid.thickness: is a [shell] key");
+        CHECK_THAT(attempt.message, Contains("only with [shell]"));
+    }
+    SECTION("a shell table with [solid]") {
+        const std::string text = block + "\n[model]\ndirector_hourglass = true\n";
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "director_hourglass", "model.director_hourglass");
+        CHECK_THAT(attempt.message, Contains("only with [shell]"));
+    }
+    SECTION("a shell entry with [solid]") {
+        const std::string text = block + "\n[[load]]\ntype = \"gravity\"\n"
+                                         "acceleration = [0.0, 0.0, -9.81]\n";
+        const Attempt attempt = input_error(text);
+        CHECK_THAT(attempt.message, Contains("load[0]") && Contains("only with [shell]"));
+    }
+    SECTION("a bad face") {
+        const std::string text = replaced(block, "face = \"x-\"", "face = \"w-\"");
+        const Attempt attempt = input_error(text);
+        check_located(attempt, text, "\"w-\"", "constraint[0].face");
+        CHECK_THAT(attempt.message, Contains("\"z+\""));
+    }
+    SECTION("a shell selection or constraint type with [solid]") {
+        const std::string edge = replaced(block, "face = \"x-\"", "edge = \"x-\"");
+        check_located(input_error(edge), edge, "edge",
+                      "constraint[0].edge: is a [shell] selection");
+        const std::string pin = replaced(block, "type = \"clamp\"", "type = \"pin\"");
+        check_located(input_error(pin), pin, "\"pin\"", "constraint[0].type");
+    }
+    SECTION("a shell start, a plate point, a spacing above the thickness") {
+        const std::string spin = replaced(block, "type = \"cantilever_mode\"\namplitude = 0.01",
+                                          "type = \"spin\"\nrate = 1.0");
+        check_located(input_error(spin), spin, "\"spin\"", "initial.type");
+        const std::string plate = replaced(block, "at = [10.0, 5.0, 1.0]", "at = [10.0, 5.0]");
+        check_located(input_error(plate), plate, "[10.0, 5.0]", "probe[0].at");
+        const std::string coarse = replaced(block, "spacing = 0.5", "spacing = 2.5");
+        check_located(input_error(coarse), coarse, "2.5", "solid.spacing");
+    }
+    SECTION("a face with a [shell]") {
+        const std::string text = replaced(cantilever, "edge = \"x-\"", "face = \"x-\"");
+        check_located(input_error(text), text, "face", "constraint[0].face");
+    }
+}
