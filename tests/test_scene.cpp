@@ -956,7 +956,7 @@ TEST_CASE("a [solid] scene's errors name the file, line:column and key, and what
     SECTION("a shell key under [solid]") {
         const std::string text = replaced(block, "spacing = 0.5", "spacing = 0.5\nthickness = 2.0");
         const Attempt attempt = input_error(text);
-        check_located(attempt, text, "thickness", "solid.thickness: is a [shell] key");
+        check_located(attempt, text, "thickness = 2.0", "solid.thickness: is a [shell] key");
         CHECK_THAT(attempt.message, Contains("only with [shell]"));
     }
     SECTION("a shell table with [solid]") {
@@ -979,7 +979,7 @@ TEST_CASE("a [solid] scene's errors name the file, line:column and key, and what
     }
     SECTION("a shell selection or constraint type with [solid]") {
         const std::string edge = replaced(block, "face = \"x-\"", "edge = \"x-\"");
-        check_located(input_error(edge), edge, "edge",
+        check_located(input_error(edge), edge, "\"x-\"",
                       "constraint[0].edge: is a [shell] selection");
         const std::string pin = replaced(block, "type = \"clamp\"", "type = \"pin\"");
         check_located(input_error(pin), pin, "\"pin\"", "constraint[0].type");
@@ -995,6 +995,6 @@ TEST_CASE("a [solid] scene's errors name the file, line:column and key, and what
     }
     SECTION("a face with a [shell]") {
         const std::string text = replaced(cantilever, "edge = \"x-\"", "face = \"x-\"");
-        check_located(input_error(text), text, "face", "constraint[0].face");
+        check_located(input_error(text), text, "\"x-\"", "constraint[0].face");
     }
 }
