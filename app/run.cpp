@@ -13,7 +13,8 @@ namespace hmps {
 
 Run::Run(Model model, State state, std::vector<Probe> probes, const RunSettings& settings)
     : model_(std::move(model)), state_(std::move(state)), probes_(std::move(probes)),
-      settings_(settings), histories_(probes_.size()) {
+      settings_(settings), histories_(probes_.size()),
+      schedule_(settings.output_interval, settings.dt) {
     timeseries_.columns = {"time",
                            "kinetic_translational",
                            "kinetic_rotational",
@@ -41,14 +42,10 @@ Run::Run(Model model, State state, std::vector<Probe> probes, const RunSettings&
     update_energy_scale(e);
     record_step();
     record_sample();
-    samples_taken_ = 1;
 }
 
 long long Run::steps_to_reach(double end_time) const {
-    if (end_time <= 0.0) return 0;
-    // The 1e-9 keeps a duration that is a whole number of steps from gaining one more
-    // step through round-off in end_time / dt.
-    return static_cast<long long>(std::ceil(end_time / settings_.dt - 1e-9));
+    return hmps::steps_to_reach(end_time, settings_.dt);
 }
 
 void Run::advance_to(double end_time) {
@@ -67,25 +64,15 @@ void Run::advance_to_step(long long end_step) {
     while (state_.step < end_step) {
         step(model_, state_, settings_.dt);
         record_step();
-        const double next_sample_time =
-            static_cast<double>(samples_taken_) * settings_.output_interval;
-        const bool sample_due = state_.time >= next_sample_time - 1e-6 * settings_.dt;
-        if (sample_due) {
-            record_sample();
-            // Skip sample times already passed when the interval is shorter than dt.
-            const double passed = std::floor(state_.time / settings_.output_interval + 1e-9);
-            samples_taken_ = std::max(samples_taken_ + 1, static_cast<long long>(passed) + 1);
-        }
+        const bool sample_due = schedule_.take(state_.time);
+        if (sample_due) record_sample();
         if (sample_due || state_.step % settings_.check_interval == 0) check();
     }
 }
 
 void Run::record_step() {
     step_times_.push_back(state_.time);
-    for (std::size_t p = 0; p < probes_.size(); ++p) {
-        const std::size_t z = 3 * static_cast<std::size_t>(probes_[p].master) + 2;
-        histories_[p].displacement_z.push_back(state_.position[z] - model_.reference_position[z]);
-    }
+    record_probe_displacements(probes_, model_.reference_position, state_.position, histories_);
 }
 
 void Run::update_energy_scale(const Energies& e) {

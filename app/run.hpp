@@ -2,6 +2,7 @@
 // advances in any number of calls (the command line to the end, a renderer frame by frame).
 #pragma once
 
+#include "run_schedule.hpp"
 #include "scene_setup.hpp"
 #include "timeseries.hpp"
 
@@ -19,11 +20,6 @@ struct RunSettings {
     int check_interval = 10;      // steps between health checks
     double energy_growth = 0.05;  // largest accepted energy-balance drift (see energy_error())
     double safety = 0.9;          // time.safety, named in failure messages
-};
-
-// Every step's probe u_z: cheap to keep, and enough to find peaks and periods.
-struct ProbeHistory {
-    std::vector<double> displacement_z;
 };
 
 class Run {
@@ -84,7 +80,7 @@ class Run {
     std::vector<ProbeHistory> histories_;
     double initial_energy_ = 0.0, initial_balance_ = 0.0, energy_scale_ = 0.0;
     double max_energy_error_ = 0.0;
-    long long samples_taken_ = 0;
+    SampleSchedule schedule_;
     long long last_sample_step_ = -1;
     bool initial_state_checked_ = false;
 };

@@ -11,7 +11,8 @@ namespace hmps {
 SolidRun::SolidRun(SolidModel model, SolidState state, std::vector<Probe> probes,
                    const RunSettings& settings)
     : model_(std::move(model)), state_(std::move(state)), probes_(std::move(probes)),
-      settings_(settings), histories_(probes_.size()) {
+      settings_(settings), histories_(probes_.size()),
+      schedule_(settings.output_interval, settings.dt) {
     timeseries_.columns = {"time",     "kinetic",  "strain",   "total",     "energy_rel_error",
                            "linear_x", "linear_y", "linear_z", "angular_x", "angular_y",
                            "angular_z"};
@@ -21,13 +22,10 @@ SolidRun::SolidRun(SolidModel model, SolidState state, std::vector<Probe> probes
     initial_energy_ = solid_energies(model_, state_).total();
     record_step();
     record_sample();
-    samples_taken_ = 1;
 }
 
 long long SolidRun::steps_to_reach(double end_time) const {
-    if (end_time <= 0.0) return 0;
-    // As Run: the 1e-9 keeps a whole number of steps from gaining one through round-off.
-    return static_cast<long long>(std::ceil(end_time / settings_.dt - 1e-9));
+    return hmps::steps_to_reach(end_time, settings_.dt);
 }
 
 void SolidRun::advance_to(double end_time) {
@@ -46,24 +44,15 @@ void SolidRun::advance_to_step(long long end_step) {
     while (state_.step < end_step) {
         solid_step(model_, state_, settings_.dt);
         record_step();
-        const double next_sample_time =
-            static_cast<double>(samples_taken_) * settings_.output_interval;
-        const bool sample_due = state_.time >= next_sample_time - 1e-6 * settings_.dt;
-        if (sample_due) {
-            record_sample();
-            const double passed = std::floor(state_.time / settings_.output_interval + 1e-9);
-            samples_taken_ = std::max(samples_taken_ + 1, static_cast<long long>(passed) + 1);
-        }
+        const bool sample_due = schedule_.take(state_.time);
+        if (sample_due) record_sample();
         if (sample_due || state_.step % settings_.check_interval == 0) check();
     }
 }
 
 void SolidRun::record_step() {
     step_times_.push_back(state_.time);
-    for (std::size_t p = 0; p < probes_.size(); ++p) {
-        const std::size_t z = 3 * static_cast<std::size_t>(probes_[p].master) + 2;
-        histories_[p].displacement_z.push_back(state_.position[z] - model_.reference_position[z]);
-    }
+    record_probe_displacements(probes_, model_.reference_position, state_.position, histories_);
 }
 
 double SolidRun::energy_error(const SolidEnergies& e) const {

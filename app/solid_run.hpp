@@ -57,7 +57,7 @@ class SolidRun {
     std::vector<double> step_times_;
     std::vector<ProbeHistory> histories_;
     double initial_energy_ = 0.0, max_energy_error_ = 0.0;
-    long long samples_taken_ = 0;
+    SampleSchedule schedule_;
     long long last_sample_step_ = -1;
     bool initial_state_checked_ = false;
 };

@@ -1,0 +1,59 @@
+// The clock both run loops share (the shell's Run and the solid's SolidRun): how many fixed
+// steps reach an end time, when a timeseries sample is due, and the per-step probe record.
+#pragma once
+
+#include "scene_setup.hpp"
+#include "timeseries.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace hmps {
+
+// Every step's probe u_z: cheap to keep, and enough to find peaks and periods.
+struct ProbeHistory {
+    std::vector<double> displacement_z;
+};
+
+// The first step count whose time is not before end_time (up to round-off): the 1e-9 keeps a
+// duration that is a whole number of steps from gaining one more step through round-off in
+// end_time / dt.
+inline long long steps_to_reach(double end_time, double dt) {
+    if (end_time <= 0.0) return 0;
+    return static_cast<long long>(std::ceil(end_time / dt - 1e-9));
+}
+
+// Samples at t = 0, interval, 2 interval, ...: each at the first step end at or after it.
+class SampleSchedule {
+  public:
+    // The sample at t = 0 counts as taken.
+    SampleSchedule(double interval, double dt) : interval_(interval), dt_(dt) {}
+
+    // True when a sample is due at this step end; then counts it, skipping sample times
+    // already passed when the interval is shorter than dt.
+    bool take(double time) {
+        const double next = static_cast<double>(taken_) * interval_;
+        if (time < next - 1e-6 * dt_) return false;
+        const double passed = std::floor(time / interval_ + 1e-9);
+        taken_ = std::max(taken_ + 1, static_cast<long long>(passed) + 1);
+        return true;
+    }
+
+  private:
+    double interval_, dt_;
+    long long taken_ = 1;
+};
+
+// Appends every probe's u_z at this step to its history.
+inline void record_probe_displacements(const std::vector<Probe>& probes,
+                                       const std::vector<double>& reference,
+                                       const std::vector<double>& position,
+                                       std::vector<ProbeHistory>& histories) {
+    for (std::size_t p = 0; p < probes.size(); ++p) {
+        const std::size_t z = 3 * static_cast<std::size_t>(probes[p].master) + 2;
+        histories[p].displacement_z.push_back(position[z] - reference[z]);
+    }
+}
+
+} // namespace hmps
