@@ -31,28 +31,46 @@ void slave_pass(const Model& model, State& state) {
     }
 }
 
+namespace {
+
+// Force and director force on master i; the hourglass terms come per entry, between the
+// slave terms, in the order the gather has always summed them.
+template <bool hourglass>
+void gather_master(const Model& model, State& state, int i) {
+    const int* gather_slave = model.gather_slave.data();
+    const double* gather_weight = model.gather_weight.data();
+    const double* slave_work = state.slave_work.data();
+    double f[3] = {0, 0, 0}, g[3] = {0, 0, 0};
+    for (int k = model.gather_offset[i]; k < model.gather_offset[i + 1]; ++k) {
+        const double b1 = gather_weight[2 * k], b2 = gather_weight[2 * k + 1];
+        const double* w = &slave_work[15 * gather_slave[k]];
+        for (int c = 0; c < 3; ++c) {
+            f[c] -= b1 * w[c] + b2 * w[3 + c];
+            g[c] -= b1 * w[6 + c] + b2 * w[9 + c] + w[12 + c];
+        }
+        if constexpr (hourglass) {
+            const double* entry_work = &state.entry_director_work[3 * model.gather_entry[k]];
+            for (int c = 0; c < 3; ++c)
+                g[c] -= entry_work[c];
+        }
+    }
+    for (int c = 0; c < 3; ++c) {
+        state.force[3 * i + c] = f[c];
+        state.director_force[3 * i + c] = g[c];
+    }
+}
+
+} // namespace
+
 void gather_pass(const Model& model, State& state, double kick_dt) {
     const bool small = model.rotations == Rotations::small;
     const bool hourglass = model.director_hourglass;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < model.masters; ++i) {
-        double f[3] = {0, 0, 0}, g[3] = {0, 0, 0};
-        for (int k = model.gather_offset[i]; k < model.gather_offset[i + 1]; ++k) {
-            const int e = model.gather_entry[k];
-            const double b1 = model.stencil_weight[2 * e], b2 = model.stencil_weight[2 * e + 1];
-            const double* w = &state.slave_work[15 * model.entry_slave[e]];
-            for (int c = 0; c < 3; ++c) {
-                f[c] -= b1 * w[c] + b2 * w[3 + c];
-                g[c] -= b1 * w[6 + c] + b2 * w[9 + c] + w[12 + c];
-            }
-            if (hourglass)
-                for (int c = 0; c < 3; ++c)
-                    g[c] -= state.entry_director_work[3 * e + c];
-        }
-        for (int c = 0; c < 3; ++c) {
-            state.force[3 * i + c] = f[c];
-            state.director_force[3 * i + c] = g[c];
-        }
+        if (hourglass)
+            gather_master<true>(model, state, i);
+        else
+            gather_master<false>(model, state, i);
         if (kick_dt > 0.0) kick_master(model, state, i, kick_dt, small);
     }
 }

@@ -270,6 +270,14 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
     std::vector<int> fill(m.gather_offset.begin(), m.gather_offset.end() - 1);
     for (int e = 0; e < entries; ++e)
         m.gather_entry[fill[m.stencil_master[e]]++] = e;
+    m.gather_slave.resize(entries);
+    m.gather_weight.resize(2 * entries);
+    for (int k = 0; k < entries; ++k) {
+        const int e = m.gather_entry[k];
+        m.gather_slave[k] = m.entry_slave[e];
+        m.gather_weight[2 * k] = m.stencil_weight[2 * e];
+        m.gather_weight[2 * k + 1] = m.stencil_weight[2 * e + 1];
+    }
 
     for (int f = 0; f < g.faces(); ++f) {
         const int first = g.face_offset[f];

@@ -85,6 +85,10 @@ struct Model {
     std::vector<int> gather_offset; // masters + 1
     std::vector<int> gather_entry;  // stencil entry index
     std::vector<int> entry_slave;   // slave of each stencil entry
+    // The same lists resolved for kernel::gather_pass, which then streams through them
+    // instead of following gather_entry to scattered entries: the slave and B_j of each.
+    std::vector<int> gather_slave;     // per gather entry
+    std::vector<double> gather_weight; // 2 per gather entry
 
     std::vector<Load> loads;                      // empty: no load pass
     std::vector<Projection> projections;          // partial supports; empty: no projection pass
