@@ -13,25 +13,23 @@ SlaveMeasures slave_measures(const Model& model, const State& state, int slave) 
     return measures(model, slave, q, ds);
 }
 
-void slave_pass(const Model& model, State& state) {
-#pragma omp parallel for schedule(static)
-    for (int s = 0; s < model.slaves; ++s) {
-        const SlaveGradients q = gradients(model, state.position, state.director, s);
-        double ds[3];
-        const double length = slave_director(q, ds);
-        const SlaveMeasures m = measures(model, s, q, ds);
-
-        const Resultants r = elastic_resultants(model, m);
-        const double area = model.slave_area[s];
-        work_densities(r, m, 0.5 * area, &state.slave_energy[3 * s]);
-        write_slave_work(area, r, q, ds, length, &state.slave_work[15 * s]);
-        if (model.director_hourglass)
-            add_director_hourglass(model, q, state.director, s, state.slave_energy[3 * s + 1],
-                                   &state.slave_work[15 * s], state.entry_director_work.data());
-    }
-}
-
 namespace {
+
+template <int size>
+void evaluate_slave(const Model& model, State& state, int s) {
+    const SlaveGradients q = gradients<size>(model, state.position, state.director, s);
+    double ds[3];
+    const double length = slave_director(q, ds);
+    const SlaveMeasures m = measures(model, s, q, ds);
+
+    const Resultants r = elastic_resultants(model, m);
+    const double area = model.slave_area[s];
+    work_densities(r, m, 0.5 * area, &state.slave_energy[3 * s]);
+    write_slave_work(area, r, q, ds, length, &state.slave_work[15 * s]);
+    if (model.director_hourglass)
+        add_director_hourglass(model, q, state.director, s, state.slave_energy[3 * s + 1],
+                               &state.slave_work[15 * s], state.entry_director_work.data());
+}
 
 // Force and director force on master i; the hourglass terms come per entry, between the
 // slave terms, in the order the gather has always summed them.
@@ -61,6 +59,17 @@ void gather_master(const Model& model, State& state, int i) {
 }
 
 } // namespace
+
+void slave_pass(const Model& model, State& state) {
+#pragma omp parallel for schedule(static)
+    for (int s = 0; s < model.slaves; ++s) {
+        switch (model.stencil_offset[s + 1] - model.stencil_offset[s]) {
+        case 6: evaluate_slave<6>(model, state, s); break; // a bond inside a quad lattice
+        case 4: evaluate_slave<4>(model, state, s); break; // on its boundary
+        default: evaluate_slave<0>(model, state, s);
+        }
+    }
+}
 
 void gather_pass(const Model& model, State& state, double kick_dt) {
     const bool small = model.rotations == Rotations::small;

@@ -19,6 +19,9 @@ struct SlaveGradients {
     double director_mean[3]; // director_sum / n, only with director hourglass control
 };
 
+// size: the stencil's size when the caller knows it (the slave pass does for the 6 masters of
+// an interior bond and the 4 of a boundary one, so the loop unrolls), 0 for any size.
+template <int size = 0>
 inline SlaveGradients gradients(const Model& model, const std::vector<double>& position,
                                 const std::vector<double>& director, int s) {
     SlaveGradients q;
@@ -28,7 +31,8 @@ inline SlaveGradients gradients(const Model& model, const std::vector<double>& p
         q.g2[k] = shift[3 + k];
         q.h1[k] = q.h2[k] = q.director_sum[k] = 0.0;
     }
-    const int begin = model.stencil_offset[s], end = model.stencil_offset[s + 1];
+    const int begin = model.stencil_offset[s];
+    const int end = size > 0 ? begin + size : model.stencil_offset[s + 1];
     for (int e = begin; e < end; ++e) {
         const int j = model.stencil_master[e];
         const double b1 = model.stencil_weight[2 * e], b2 = model.stencil_weight[2 * e + 1];
