@@ -15,8 +15,8 @@ SlaveMeasures slave_measures(const Model& model, const State& state, int slave) 
 
 namespace {
 
-template <int size>
-void evaluate_slave(const Model& model, State& state, int s) {
+// Energies and work of slave s, whose stencil has size masters (0: any number).
+template <int size> void evaluate_slave(const Model& model, State& state, int s) {
     const SlaveGradients q = gradients<size>(model, state.position, state.director, s);
     double ds[3];
     const double length = slave_director(q, ds);
@@ -33,8 +33,7 @@ void evaluate_slave(const Model& model, State& state, int s) {
 
 // Force and director force on master i; the hourglass terms come per entry, between the
 // slave terms, in the order the gather has always summed them.
-template <bool hourglass>
-void gather_master(const Model& model, State& state, int i) {
+template <bool hourglass> void gather_master(const Model& model, State& state, int i) {
     const int* gather_slave = model.gather_slave.data();
     const double* gather_weight = model.gather_weight.data();
     const double* slave_work = state.slave_work.data();
@@ -64,9 +63,14 @@ void slave_pass(const Model& model, State& state) {
 #pragma omp parallel for schedule(static)
     for (int s = 0; s < model.slaves; ++s) {
         switch (model.stencil_offset[s + 1] - model.stencil_offset[s]) {
-        case 6: evaluate_slave<6>(model, state, s); break; // a bond inside a quad lattice
-        case 4: evaluate_slave<4>(model, state, s); break; // on its boundary
-        default: evaluate_slave<0>(model, state, s);
+        case 6: // a bond inside a quad lattice
+            evaluate_slave<6>(model, state, s);
+            break;
+        case 4: // a bond on its boundary
+            evaluate_slave<4>(model, state, s);
+            break;
+        default:
+            evaluate_slave<0>(model, state, s);
         }
     }
 }

@@ -77,6 +77,10 @@ TEST_CASE("gather lists visit every stencil entry once", "[model]") {
             const int e = model.gather_entry[k];
             ++seen[e];
             CHECK(model.stencil_master[e] == i);
+            // The kernel's resolved copy of the same list.
+            CHECK(model.gather_slave[k] == model.entry_slave[e]);
+            CHECK(model.gather_weight[2 * k] == model.stencil_weight[2 * e]);
+            CHECK(model.gather_weight[2 * k + 1] == model.stencil_weight[2 * e + 1]);
         }
     for (int count : seen)
         CHECK(count == 1);
