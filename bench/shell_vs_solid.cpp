@@ -68,13 +68,6 @@ struct Crossings {
     double half_period() const { return count >= 2 ? (last - first) / (count - 1) : NAN; }
 };
 
-double mode_shape(double x) {
-    const double kl = 1.875104;
-    const double sigma = (std::cosh(kl) + std::cos(kl)) / (std::sinh(kl) + std::sin(kl));
-    const double k = kl / length * x;
-    return std::cosh(k) - std::cos(k) - sigma * (std::sinh(k) - std::sin(k));
-}
-
 double seconds_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -129,7 +122,7 @@ Run solid_run(int layers) {
     SolidState state = make_solid_rest_state(model);
     for (int i = 0; i < model.masters; ++i)
         state.velocity[3 * i + 2] =
-            tip_velocity * mode_shape(model.reference_position[3 * i]) / mode_shape(length);
+            tip_velocity * cantilever_mode_shape(model.reference_position[3 * i], length);
     finish_solid_edit(model, state);
     const double dt = 0.9 * solid_stable_time_step(model);
     // Tip: the x = L masters on the lattice line(s) nearest y = W/2, all through the thickness

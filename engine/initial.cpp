@@ -75,18 +75,21 @@ void set_rigid_spin(const Model& model, State& state, const double omega[3],
     finish_state_edit(model, state);
 }
 
-void set_cantilever_mode(const Model& model, State& state, double clamp_x, double length,
-                         double tip_velocity) {
+double cantilever_mode_shape(double x, double length) {
     const double kl = 1.875104; // first root of cos(kL) cosh(kL) = -1
     const double sigma = (std::cosh(kl) + std::cos(kl)) / (std::sinh(kl) + std::sin(kl));
-    const auto mode = [&](double x) {
-        const double k = kl / length * x;
+    const auto mode = [&](double at) {
+        const double k = kl / length * at;
         return std::cosh(k) - std::cos(k) - sigma * (std::sinh(k) - std::sin(k));
     };
-    const double tip = mode(length);
+    return mode(x) / mode(length);
+}
+
+void set_cantilever_mode(const Model& model, State& state, double clamp_x, double length,
+                         double tip_velocity) {
     for (int i = 0; i < model.masters; ++i) {
         const double x = model.reference_position[3 * i] - clamp_x;
-        state.velocity[3 * i + 2] = tip_velocity * mode(x) / tip;
+        state.velocity[3 * i + 2] = tip_velocity * cantilever_mode_shape(x, length);
     }
     finish_state_edit(model, state);
 }

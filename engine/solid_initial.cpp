@@ -1,5 +1,7 @@
 #include "solid_initial.hpp"
 
+#include "initial.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -17,16 +19,9 @@ void set_solid_cantilever_mode(const SolidModel& model, SolidState& state, doubl
                                double length, double tip_velocity) {
     if (!(length > 0.0))
         throw std::invalid_argument("cantilever mode: the length must be positive");
-    const double kl = 1.875104; // first root of cos(kL) cosh(kL) = -1
-    const double sigma = (std::cosh(kl) + std::cos(kl)) / (std::sinh(kl) + std::sin(kl));
-    const auto mode = [&](double x) {
-        const double k = kl / length * x;
-        return std::cosh(k) - std::cos(k) - sigma * (std::sinh(k) - std::sin(k));
-    };
-    const double tip = mode(length);
     for (int i = 0; i < model.masters; ++i) {
         const double x = model.reference_position[3 * i] - clamp_x;
-        state.velocity[3 * i + 2] = tip_velocity * mode(x) / tip;
+        state.velocity[3 * i + 2] = tip_velocity * cantilever_mode_shape(x, length);
     }
     finish_solid_edit(model, state);
 }
