@@ -294,12 +294,7 @@ class Tangent {
 };
 
 void check_settings(const Model& model, const StaticSettings& settings) {
-    if (!(settings.tolerance > 0))
-        throw std::invalid_argument("static solve: tolerance must be positive");
-    if (settings.max_steps < 1)
-        throw std::invalid_argument("static solve: max_steps must be at least 1");
-    if (settings.load_steps < 1)
-        throw std::invalid_argument("static solve: load_steps must be at least 1");
+    check_static_settings(settings);
     if (model.contact.self.enabled)
         throw std::invalid_argument(
             "static solve by Newton: self-contact couples masters outside their stencils; "

@@ -348,13 +348,17 @@ double static_residual(const Model& model, const State& state) {
     return residual_of(model, state, held_by(model));
 }
 
-StaticResult relax_to_static(const Model& model, State& state, const StaticSettings& settings) {
+void check_static_settings(const StaticSettings& settings) {
     if (!(settings.tolerance > 0))
         throw std::invalid_argument("static solve: tolerance must be positive");
     if (settings.max_steps < 1)
         throw std::invalid_argument("static solve: max_steps must be at least 1");
     if (settings.load_steps < 1)
         throw std::invalid_argument("static solve: load_steps must be at least 1");
+}
+
+StaticResult relax_to_static(const Model& model, State& state, const StaticSettings& settings) {
+    check_static_settings(settings);
     move_to_final_loads(model, state);
 
     StaticResult result;

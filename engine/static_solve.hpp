@@ -48,6 +48,9 @@ double static_residual(const Model& model, const State& state);
 // Throws std::invalid_argument for a non-positive tolerance, step budget or load step count.
 StaticResult relax_to_static(const Model& model, State& state, const StaticSettings& settings);
 
+// Throws std::invalid_argument for a non-positive tolerance, step budget or load step count.
+void check_static_settings(const StaticSettings& settings);
+
 // Loads act at their final value in a static solve: moves the state's time to the end of the
 // last load ramp.
 void move_to_final_loads(const Model& model, State& state);
