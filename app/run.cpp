@@ -1,5 +1,6 @@
 #include "run.hpp"
 
+#include "archive.hpp"
 #include "errors.hpp"
 #include "number_format.hpp"
 
@@ -8,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace hmps {
 
@@ -17,125 +19,92 @@ namespace {
 // probe positions it returns stay small for any checks.interval.
 constexpr int max_chunk = 64;
 
+// What one timeseries row of a shell run is computed from.
+struct ShellSample {
+    double time;
+    Energies e;
+    Momenta p;
+    double max_rotation;
+    double energy_error;
+};
+
+// The shell's timeseries columns, in file order; the probes' _ux, _uy, _uz follow.
+constexpr Column<ShellSample> shell_columns[] = {
+    {"time", "s", [](const ShellSample& s) { return s.time; }},
+    {"kinetic_translational", "J", [](const ShellSample& s) { return s.e.kinetic_translational; }},
+    {"kinetic_rotational", "J", [](const ShellSample& s) { return s.e.kinetic_rotational; }},
+    {"membrane", "J", [](const ShellSample& s) { return s.e.membrane; }},
+    {"shear", "J", [](const ShellSample& s) { return s.e.shear; }},
+    {"bending", "J", [](const ShellSample& s) { return s.e.bending; }},
+    {"total", "J", [](const ShellSample& s) { return s.e.total(); }},
+    {"energy_rel_error", "1", [](const ShellSample& s) { return s.energy_error; }},
+    {"linear_x", "kg m/s", [](const ShellSample& s) { return s.p.linear[0]; }},
+    {"linear_y", "kg m/s", [](const ShellSample& s) { return s.p.linear[1]; }},
+    {"linear_z", "kg m/s", [](const ShellSample& s) { return s.p.linear[2]; }},
+    {"angular_x", "kg m^2/s", [](const ShellSample& s) { return s.p.angular[0]; }},
+    {"angular_y", "kg m^2/s", [](const ShellSample& s) { return s.p.angular[1]; }},
+    {"angular_z", "kg m^2/s", [](const ShellSample& s) { return s.p.angular[2]; }},
+    {"max_rotation", "rad", [](const ShellSample& s) { return s.max_rotation; }},
+    {"contact", "J", [](const ShellSample& s) { return s.e.contact; }},
+    {"external_work", "J", [](const ShellSample& s) { return s.e.external_work; }},
+    {"dissipated", "J", [](const ShellSample& s) { return s.e.dissipated; }},
+};
+
+EnergyTerms initial_terms(const Model& model, const State& state) {
+    const Energies e = energies(model, state);
+    return {e.total(), e.balance(), e.external_work, e.dissipated};
+}
+
 } // namespace
 
 Run::Run(Model model, State state, std::vector<Probe> probes, const RunSettings& settings)
-    : model_(std::move(model)), state_(std::move(state)), probes_(std::move(probes)),
-      settings_(settings), histories_(probes_.size()),
-      schedule_(settings.output_interval, settings.dt) {
-    for (const Probe& probe : probes_)
+    : model_(std::move(model)), state_(std::move(state)),
+      record_(std::move(probes), settings, column_names(shell_columns), column_units(shell_columns),
+              initial_terms(model_, state_)) {
+    for (const Probe& probe : record_.probes())
         probe_masters_.push_back(probe.master);
-    probe_positions_.resize(3 * probes_.size() *
-                            static_cast<std::size_t>(std::min(settings.check_interval, max_chunk)));
-    timeseries_.columns = {"time",
-                           "kinetic_translational",
-                           "kinetic_rotational",
-                           "membrane",
-                           "shear",
-                           "bending",
-                           "total",
-                           "energy_rel_error",
-                           "linear_x",
-                           "linear_y",
-                           "linear_z",
-                           "angular_x",
-                           "angular_y",
-                           "angular_z",
-                           "max_rotation",
-                           "contact",
-                           "external_work",
-                           "dissipated"};
-    for (const Probe& probe : probes_)
-        for (const char* axis : {"_ux", "_uy", "_uz"})
-            timeseries_.columns.push_back(probe.name + axis);
-    const Energies e = energies(model_, state_);
-    initial_energy_ = e.total();
-    initial_balance_ = e.balance();
-    update_energy_scale(e);
-    record_step();
+    probe_positions_.resize(3 * probe_masters_.size() * static_cast<std::size_t>(max_chunk));
+    record_.record_step(state_.time, model_.reference_position, state_.position);
     record_sample();
 }
 
-long long Run::steps_to_reach(double end_time) const {
-    return hmps::steps_to_reach(end_time, settings_.dt);
-}
-
-void Run::advance_to(double end_time) {
-    advance_to_step(steps_to_reach(end_time));
-}
-
-void Run::advance_steps(long long count) {
-    advance_to_step(state_.step + count);
-}
-
 void Run::advance_to_step(long long end_step) {
-    if (!initial_state_checked_) {
-        initial_state_checked_ = true;
-        check();
-    }
-    while (state_.step < end_step) {
-        // The steps up to the next check or sample in one engine call, which runs them in
-        // one parallel region; the per-step records are filled in from its probe positions.
-        const long long count = steps_to_next_event(end_step);
-        double time = state_.time;
-        advance(model_, state_, settings_.dt, count, probe_masters_, probe_positions_);
-        for (long long k = 0; k < count; ++k) {
-            time += settings_.dt; // as the engine sums it: the same times to the bit
-            step_times_.push_back(time);
-            const std::size_t first = 3 * probes_.size() * static_cast<std::size_t>(k);
-            record_probe_displacements(
-                probes_, model_.reference_position,
-                [&](std::size_t p) { return probe_positions_[first + 3 * p + 2]; }, histories_);
-        }
-        const bool sample_due = schedule_.take(state_.time);
-        if (sample_due) record_sample();
-        if (sample_due || state_.step % settings_.check_interval == 0) check();
-    }
+    advance_run_to_step(*this, record_, end_step, max_chunk);
 }
 
-long long Run::steps_to_next_event(long long end_step) const {
-    const long long to_check = settings_.check_interval - state_.step % settings_.check_interval;
-    const long long limit = std::min({end_step - state_.step, to_check, 1LL * max_chunk});
+void Run::step_engine(long long count) {
     double time = state_.time;
-    for (long long k = 1; k < limit; ++k) {
-        time += settings_.dt;
-        if (schedule_.due(time)) return k;
+    advance(model_, state_, record_.settings().dt, count, probe_masters_, probe_positions_);
+    const std::size_t probes = probe_masters_.size();
+    for (long long k = 0; k < count; ++k) {
+        time += record_.settings().dt; // as the engine sums it: the same times to the bit
+        const std::size_t first = 3 * probes * static_cast<std::size_t>(k);
+        record_.record_step(time, model_.reference_position,
+                            [&](std::size_t p) { return probe_positions_[first + 3 * p + 2]; });
     }
-    return limit;
 }
 
-void Run::record_step() {
-    step_times_.push_back(state_.time);
-    record_probe_displacements(probes_, model_.reference_position, state_.position, histories_);
-}
-
-void Run::update_energy_scale(const Energies& e) {
-    energy_scale_ = std::max({energy_scale_, std::abs(initial_energy_), std::abs(e.external_work),
-                              std::abs(e.dissipated)});
-}
-
-double Run::energy_error(const Energies& e) const {
-    const double scale =
-        std::max({energy_scale_, std::abs(e.external_work), std::abs(e.dissipated)});
-    return scale == 0.0 ? 0.0 : std::abs(e.balance() - initial_balance_) / scale;
+void Run::set_model(Model model) {
+    if (model.masters != model_.masters || model.slaves != model_.slaves)
+        throw std::logic_error("Run::set_model: another lattice (" + std::to_string(model.masters) +
+                               " masters, was " + std::to_string(model_.masters) + ")");
+    model_ = std::move(model);
 }
 
 StaticResult Run::solve_static(const StaticSettings& settings, StaticMethod method, bool linear) {
-    if (!initial_state_checked_) {
-        initial_state_checked_ = true;
-        check();
-    }
+    if (record_.take_initial_check()) check();
     const StaticResult result = linear ? linear_static_response(model_, state_, settings)
                                 : method == StaticMethod::newton
                                     ? newton_to_static(model_, state_, settings)
                                     : relax_to_static(model_, state_, settings);
-    record_step();
+    record_.record_step(state_.time, model_.reference_position, state_.position);
     record_sample();
     const Health health = check_health(model_, state_);
     if (health.trouble == Trouble::not_finite)
-        fail("non-finite state at " + master_text(health.master) + " in the static solve: " +
+        fail("non-finite state at " + master_text(model_.reference_position, health.master) +
+             " in the static solve: " +
              (method == StaticMethod::relaxation && !linear
-                  ? settings_.lower_safety_remedy()
+                  ? record_.settings().lower_safety_remedy()
                   : std::string("raise static.load_steps (now ") +
                         std::to_string(settings.load_steps) + ")"));
     return result;
@@ -143,43 +112,26 @@ StaticResult Run::solve_static(const StaticSettings& settings, StaticMethod meth
 
 void Run::record_sample() {
     const Energies e = energies(model_, state_);
-    const Momenta p = momenta(model_, state_);
-    update_energy_scale(e);
-    const double error = energy_error(e);
-    max_energy_error_ = std::max(max_energy_error_, error);
-    std::vector<double>& row = timeseries_.values;
-    for (double value :
-         {state_.time, e.kinetic_translational, e.kinetic_rotational, e.membrane, e.shear,
-          e.bending, e.total(), error, p.linear[0], p.linear[1], p.linear[2], p.angular[0],
-          p.angular[1], p.angular[2], max_rotation(model_, state_).value, e.contact,
-          e.external_work, e.dissipated})
-        row.push_back(value);
-    for (const Probe& probe : probes_) {
+    const double error = record_.track_energy(terms(e));
+    const ShellSample sample{state_.time, e, momenta(model_, state_),
+                             max_rotation(model_, state_).value, error};
+    std::vector<double>& row = record_.begin_sample(state_.step);
+    append_columns(shell_columns, sample, row);
+    for (const Probe& probe : record_.probes()) {
         double u[3];
         displacement(model_, state_, probe.master, u);
         row.insert(row.end(), u, u + 3);
     }
-    last_sample_step_ = state_.step;
-}
-
-std::string RunSettings::lower_safety_remedy() const {
-    std::string text = "lower time.safety (now " + format_number(safety);
-    if (safety > 0.5 * std::sqrt(3.0) && safety <= 1.0)
-        text += "; with the highest modes excited, at most 0.86, below the leapfrog's "
-                "nonlinear resonance at omega dt = sqrt 3";
-    return text + ")";
 }
 
 void Run::check() {
+    const RunSettings& settings = record_.settings();
     const Health health = check_health(model_, state_);
     if (health.trouble == Trouble::not_finite)
-        fail("non-finite state at " + master_text(health.master) + ": the step is unstable; " +
-             settings_.lower_safety_remedy() + thin_sheet_remedy());
-    const Energies e = energies(model_, state_);
-    update_energy_scale(e);
-    const double error = energy_error(e);
-    max_energy_error_ = std::max(max_energy_error_, error);
-    if (error > settings_.energy_growth) {
+        fail("non-finite state at " + master_text(model_.reference_position, health.master) +
+             ": the step is unstable; " + settings.lower_safety_remedy() + thin_sheet_remedy());
+    const double error = record_.track_energy(terms(energies(model_, state_)));
+    if (error > settings.energy_growth) {
         // The fastest master is where a growing instability shows first.
         int fastest = 0;
         double fastest_speed = -1.0;
@@ -189,16 +141,18 @@ void Run::check() {
             if (speed > fastest_speed) fastest = i, fastest_speed = speed;
         }
         fail("energy balance drifted by " + format_number(100.0 * error) + " % of " +
-             format_number(energy_scale_) +
+             format_number(record_.energy_scale()) +
              " J (the largest of the initial energy and the external and dissipated work; "
              "limit checks.energy_growth = " +
-             format_number(settings_.energy_growth) + "), fastest at " + master_text(fastest) +
-             "; " + settings_.lower_safety_remedy() + thin_sheet_remedy());
+             format_number(settings.energy_growth) + "), fastest at " +
+             master_text(model_.reference_position, fastest) + "; " +
+             settings.lower_safety_remedy() + thin_sheet_remedy());
     }
     // After the energy check: an unstable step also throws directors past the bound, and
     // then the step, not the load, is what to change.
     if (health.trouble == Trouble::rotation_bound)
-        fail("|theta| = " + format_number(health.value) + " rad at " + master_text(health.master) +
+        fail("|theta| = " + format_number(health.value) + " rad at " +
+             master_text(model_.reference_position, health.master) +
              " passed the small-rotation model's bound model.theta_max = " +
              format_number(model_.small_rotation_bound) +
              " rad; use model.rotations = \"finite\" or a smaller load");
@@ -210,17 +164,78 @@ std::string Run::thin_sheet_remedy() const {
            "model.director_hourglass = true (a director checkerboard that only bending resists)";
 }
 
-std::string Run::master_text(int master) const {
-    const double* x = &model_.reference_position[3 * static_cast<std::size_t>(master)];
-    return "master " + std::to_string(master) + " (reference " + format_number(x[0]) + ", " +
-           format_number(x[1]) + ", " + format_number(x[2]) + " m)";
-}
-
 void Run::fail(const std::string& what) {
     // The failing state goes into the timeseries, so the output shows what went wrong.
-    if (last_sample_step_ != state_.step) record_sample();
-    throw NumericalFailure("step " + std::to_string(state_.step) +
-                           ", t = " + format_number(state_.time) + " s: " + what);
+    if (!record_.sampled_at(state_.step)) record_sample();
+    throw NumericalFailure(record_.failure_text(state_.step, state_.time, what));
+}
+
+namespace {
+
+// Every array of the State, derived ones (forces, slave energies and work, the contact hash)
+// included: a restored state then steps on exactly as the saved one would have, whatever the
+// engine reads from the previous step.
+template <class Visit> void visit_state_arrays(State& state, Visit visit) {
+    visit("state.position", state.position);
+    visit("state.velocity", state.velocity);
+    visit("state.director", state.director);
+    visit("state.angular_velocity", state.angular_velocity);
+    visit("state.theta", state.theta);
+    visit("state.theta_rate", state.theta_rate);
+    visit("state.force", state.force);
+    visit("state.external_force", state.external_force);
+    visit("state.director_force", state.director_force);
+    visit("state.external_director_force", state.external_director_force);
+    visit("state.previous_position", state.previous_position);
+    visit("state.previous_director", state.previous_director);
+    visit("state.slave_dissipation", state.slave_dissipation);
+    visit("state.slave_energy", state.slave_energy);
+    visit("state.slave_work", state.slave_work);
+    visit("state.entry_director_work", state.entry_director_work);
+    visit("state.contact_energy", state.contact_energy);
+    visit("state.contact_normal_force", state.contact_normal_force);
+    visit("state.hash_cell", state.hash_cell);
+    visit("state.hash_bucket", state.hash_bucket);
+    visit("state.hash_start", state.hash_start);
+    visit("state.hash_master", state.hash_master);
+}
+
+} // namespace
+
+void Run::save(ArchiveWriter& archive) const {
+    archive.add("state.time", state_.time);
+    archive.add("state.step", state_.step);
+    archive.add("state.work", std::span<const double>(std::vector<double>{
+                                  state_.external_work, state_.dissipated, state_.viscous_work}));
+    visit_state_arrays(const_cast<State&>(state_), [&](const char* name, const auto& values) {
+        archive.add(name, std::span(values));
+    });
+    record_.save(archive);
+}
+
+void Run::restore(const ArchiveReader& archive) {
+    State state = state_;
+    state.time = archive.scalar("state.time");
+    state.step = archive.integer("state.step");
+    const std::vector<double> work = archive.f64("state.work");
+    if (work.size() != 3) throw InputError(archive.origin() + ": damaged checkpoint (state.work)");
+    state.external_work = work[0], state.dissipated = work[1], state.viscous_work = work[2];
+    visit_state_arrays(state, [&](const char* name, auto& values) {
+        using Value = typename std::decay_t<decltype(values)>::value_type;
+        std::vector<Value> saved;
+        if constexpr (std::is_same_v<Value, double>)
+            saved = archive.f64(name);
+        else
+            saved = archive.i32(name);
+        if (saved.size() != values.size())
+            throw InputError(archive.origin() + ": " + name + " has " +
+                             std::to_string(saved.size()) + " values, this scene's model " +
+                             std::to_string(values.size()) +
+                             "; allowed: a checkpoint of this scene with these overrides");
+        values = std::move(saved);
+    });
+    record_.restore(archive);
+    state_ = std::move(state);
 }
 
 } // namespace hmps

@@ -1,10 +1,10 @@
-// A run in progress: owns the model, the state, the probes and everything recorded, and
-// advances in any number of calls (the command line to the end, a renderer frame by frame).
+// A run of a [shell] scene in progress: owns the model and the state and steps them; what it
+// records (timeseries, probe histories, energy bookkeeping) is its RunRecord, the same as a
+// SolidRun's. It advances in any number of calls (the command line to the end, a renderer
+// frame by frame).
 #pragma once
 
-#include "run_schedule.hpp"
-#include "scene_setup.hpp"
-#include "timeseries.hpp"
+#include "run_record.hpp"
 
 #include "engine/diagnostics.hpp"
 #include "engine/newton_static.hpp"
@@ -15,20 +15,6 @@
 
 namespace hmps {
 
-struct RunSettings {
-    double dt = 0.0;              // s, fixed for the whole run
-    double output_interval = 0.0; // s between timeseries samples (> 0)
-    int check_interval = 10;      // steps between health checks
-    double energy_growth = 0.05;  // largest accepted energy-balance drift (see energy_error())
-    double safety = 0.9;          // time.safety, named in failure messages
-
-    // "lower time.safety (now X)", for the failure messages of an unstable step. From
-    // sqrt(3)/2 to the linear limit 1 it adds the leapfrog's third-order nonlinear resonance
-    // at omega dt = sqrt(3) (Schlick, Mandziuk, Skeel and Srinivas 1998): a start with energy
-    // in the highest modes goes unstable above it (bench/stability, random starts).
-    std::string lower_safety_remedy() const;
-};
-
 class Run {
   public:
     // Records the t = 0 sample. The initial state is checked by the first advance_to().
@@ -38,12 +24,13 @@ class Run {
     // health every settings.check_interval steps and at every sample. Throws
     // NumericalFailure (one line: step, time, what, where, what to change); everything
     // recorded up to and including the failing state stays available.
-    void advance_to(double end_time);
+    void advance_to(double end_time) { advance_to_step(steps_to_reach(end_time)); }
     // Exactly `count` more steps, recorded and checked as in advance_to().
-    void advance_steps(long long count);
+    void advance_steps(long long count) { advance_to_step(state_.step + count); }
+    void advance_to_step(long long end_step);
     // The first step count whose time is not before end_time (up to round-off): the run
     // never stops short of end_time nor overshoots it by a whole step.
-    long long steps_to_reach(double end_time) const;
+    long long steps_to_reach(double end_time) const { return record_.steps_to_reach(end_time); }
     // Throws NumericalFailure when the current state is unhealthy or the energy drifted.
     void check();
     // Static equilibrium (or with linear, the linear response) from the current state, its
@@ -52,49 +39,53 @@ class Run {
                               StaticMethod method = StaticMethod::newton, bool linear = false);
 
     // Drift of the energy balance (kinetic + strain + contact - external work + dissipated)
-    // since t = 0, relative to the largest of the initial total energy and the magnitudes of
-    // the external and dissipated work seen so far: a scene that starts at rest under a sudden
-    // load has no initial energy, but the loads' work sets the scale as soon as they act.
-    double energy_error(const Energies& e) const;
+    // since t = 0 (RunRecord::energy_error).
+    double energy_error(const Energies& e) const { return record_.energy_error(terms(e)); }
+
+    // Between two steps: a new step, output or check interval or energy limit (takes effect
+    // at the next step), or a model with the same masters and stencils (new per-step scalars:
+    // loads, damping, contact; the state is kept as it is).
+    void set_settings(const RunSettings& settings) { record_.set_settings(settings); }
+    void set_model(Model model);
 
     const Model& model() const { return model_; }
     const State& state() const { return state_; }
-    const std::vector<Probe>& probes() const { return probes_; }
-    const RunSettings& settings() const { return settings_; }
-    const Timeseries& timeseries() const { return timeseries_; }
-    const std::vector<double>& step_times() const { return step_times_; } // index = step
-    const ProbeHistory& probe_history(std::size_t probe) const { return histories_[probe]; }
-    double initial_energy() const { return initial_energy_; }     // total at t = 0
-    double energy_scale() const { return energy_scale_; }         // J: energy_error's denominator
-    double max_energy_error() const { return max_energy_error_; } // over checks and samples
+    const RunRecord& record() const { return record_; }
+    const std::vector<Probe>& probes() const { return record_.probes(); }
+    const RunSettings& settings() const { return record_.settings(); }
+    const Timeseries& timeseries() const { return record_.timeseries(); }
+    const std::vector<double>& step_times() const { return record_.step_times(); }
+    const ProbeHistory& probe_history(std::size_t probe) const {
+        return record_.probe_history(probe);
+    }
+    double initial_energy() const { return record_.initial_energy(); }
+    double energy_scale() const { return record_.energy_scale(); }
+    double max_energy_error() const { return record_.max_energy_error(); }
+
+    // The state and the records, for a checkpoint (checkpoint.hpp); restore() throws
+    // InputError when the checkpoint does not fit this run's model.
+    void save(ArchiveWriter& archive) const;
+    void restore(const ArchiveReader& archive);
 
   private:
-    void advance_to_step(long long end_step);
-    // Steps from here to the next check, sample or end_step, whichever comes first.
-    long long steps_to_next_event(long long end_step) const;
-    void record_step();
+    template <class Body> friend void advance_run_to_step(Body&, RunRecord&, long long, long long);
+    static EnergyTerms terms(const Energies& e) {
+        return {e.total(), e.balance(), e.external_work, e.dissipated};
+    }
+    // `count` steps in one engine call, which runs them in one parallel region; the per-step
+    // records are filled in from the probe positions it returns.
+    void step_engine(long long count);
     void record_sample();
-    void update_energy_scale(const Energies& e);
     [[noreturn]] void fail(const std::string& what);
-    std::string master_text(int master) const;
     // The advice for a failure of a thin shell without director hourglass control, or "".
     std::string thin_sheet_remedy() const;
 
     Model model_;
     State state_;
-    std::vector<Probe> probes_;
-    RunSettings settings_;
-    Timeseries timeseries_;
-    std::vector<double> step_times_;
-    std::vector<ProbeHistory> histories_;
-    // The probes' masters and their positions after each step of one advance() call.
+    RunRecord record_;
+    // The probes' masters and their positions after each step of one engine call.
     std::vector<int> probe_masters_;
     std::vector<double> probe_positions_;
-    double initial_energy_ = 0.0, initial_balance_ = 0.0, energy_scale_ = 0.0;
-    double max_energy_error_ = 0.0;
-    SampleSchedule schedule_;
-    long long last_sample_step_ = -1;
-    bool initial_state_checked_ = false;
 };
 
 } // namespace hmps

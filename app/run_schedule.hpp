@@ -24,7 +24,8 @@ inline long long steps_to_reach(double end_time, double dt) {
     return static_cast<long long>(std::ceil(end_time / dt - 1e-9));
 }
 
-// Samples at t = 0, interval, 2 interval, ...: each at the first step end at or after it.
+// Samples at t = 0, interval, 2 interval, ...: each at the first step end at or after it. After
+// restart(origin, ...) the samples are at origin + interval, origin + 2 interval, ...
 class SampleSchedule {
   public:
     // The sample at t = 0 counts as taken.
@@ -32,20 +33,34 @@ class SampleSchedule {
 
     // True when a sample is due at a step ending at this time.
     bool due(double time) const {
-        return time >= static_cast<double>(taken_) * interval_ - 1e-6 * dt_;
+        return time >= origin_ + static_cast<double>(taken_) * interval_ - 1e-6 * dt_;
     }
 
     // True when a sample is due at this step end; then counts it, skipping sample times
     // already passed when the interval is shorter than dt.
     bool take(double time) {
         if (!due(time)) return false;
-        const double passed = std::floor(time / interval_ + 1e-9);
+        const double passed = std::floor((time - origin_) / interval_ + 1e-9);
         taken_ = std::max(taken_ + 1, static_cast<long long>(passed) + 1);
         return true;
     }
 
+    // A new interval or step from a sample taken at origin on.
+    void restart(double origin, double interval, double dt) {
+        origin_ = origin, interval_ = interval, dt_ = dt, taken_ = 1;
+    }
+
+    // The whole schedule, for a checkpoint: {origin, interval, dt} and the samples counted.
+    double origin() const { return origin_; }
+    double interval() const { return interval_; }
+    double dt() const { return dt_; }
+    long long taken() const { return taken_; }
+    void restore(double origin, double interval, double dt, long long taken) {
+        origin_ = origin, interval_ = interval, dt_ = dt, taken_ = taken;
+    }
+
   private:
-    double interval_, dt_;
+    double origin_ = 0.0, interval_, dt_;
     long long taken_ = 1;
 };
 

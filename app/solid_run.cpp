@@ -1,5 +1,6 @@
 #include "solid_run.hpp"
 
+#include "archive.hpp"
 #include "errors.hpp"
 #include "number_format.hpp"
 
@@ -8,86 +9,79 @@
 
 namespace hmps {
 
+namespace {
+
+// Steps between two looks at the schedule; solid_step() is called once per step anyway.
+constexpr int max_chunk = 64;
+
+struct SolidSample {
+    double time;
+    SolidEnergies e;
+    Momenta p;
+    double energy_error;
+};
+
+// The solid's timeseries columns, in file order; the probes' _ux, _uy, _uz follow.
+constexpr Column<SolidSample> solid_columns[] = {
+    {"time", "s", [](const SolidSample& s) { return s.time; }},
+    {"kinetic", "J", [](const SolidSample& s) { return s.e.kinetic; }},
+    {"strain", "J", [](const SolidSample& s) { return s.e.strain; }},
+    {"total", "J", [](const SolidSample& s) { return s.e.total(); }},
+    {"energy_rel_error", "1", [](const SolidSample& s) { return s.energy_error; }},
+    {"linear_x", "kg m/s", [](const SolidSample& s) { return s.p.linear[0]; }},
+    {"linear_y", "kg m/s", [](const SolidSample& s) { return s.p.linear[1]; }},
+    {"linear_z", "kg m/s", [](const SolidSample& s) { return s.p.linear[2]; }},
+    {"angular_x", "kg m^2/s", [](const SolidSample& s) { return s.p.angular[0]; }},
+    {"angular_y", "kg m^2/s", [](const SolidSample& s) { return s.p.angular[1]; }},
+    {"angular_z", "kg m^2/s", [](const SolidSample& s) { return s.p.angular[2]; }},
+};
+
+} // namespace
+
 SolidRun::SolidRun(SolidModel model, SolidState state, std::vector<Probe> probes,
                    const RunSettings& settings)
-    : model_(std::move(model)), state_(std::move(state)), probes_(std::move(probes)),
-      settings_(settings), histories_(probes_.size()),
-      schedule_(settings.output_interval, settings.dt) {
-    timeseries_.columns = {"time",     "kinetic",  "strain",   "total",     "energy_rel_error",
-                           "linear_x", "linear_y", "linear_z", "angular_x", "angular_y",
-                           "angular_z"};
-    for (const Probe& probe : probes_)
-        for (const char* axis : {"_ux", "_uy", "_uz"})
-            timeseries_.columns.push_back(probe.name + axis);
-    initial_energy_ = solid_energies(model_, state_).total();
-    record_step();
+    : model_(std::move(model)), state_(std::move(state)),
+      record_(std::move(probes), settings, column_names(solid_columns), column_units(solid_columns),
+              terms(solid_energies(model_, state_))) {
+    record_.record_step(state_.time, model_.reference_position, state_.position);
     record_sample();
 }
 
-long long SolidRun::steps_to_reach(double end_time) const {
-    return hmps::steps_to_reach(end_time, settings_.dt);
-}
-
-void SolidRun::advance_to(double end_time) {
-    advance_to_step(steps_to_reach(end_time));
-}
-
-void SolidRun::advance_steps(long long count) {
-    advance_to_step(state_.step + count);
-}
-
 void SolidRun::advance_to_step(long long end_step) {
-    if (!initial_state_checked_) {
-        initial_state_checked_ = true;
-        check();
-    }
-    while (state_.step < end_step) {
-        solid_step(model_, state_, settings_.dt);
-        record_step();
-        const bool sample_due = schedule_.take(state_.time);
-        if (sample_due) record_sample();
-        if (sample_due || state_.step % settings_.check_interval == 0) check();
-    }
+    advance_run_to_step(*this, record_, end_step, max_chunk);
 }
 
-void SolidRun::record_step() {
-    step_times_.push_back(state_.time);
-    record_probe_displacements(probes_, model_.reference_position, state_.position, histories_);
-}
-
-double SolidRun::energy_error(const SolidEnergies& e) const {
-    const double scale = std::abs(initial_energy_);
-    return scale == 0.0 ? 0.0 : std::abs(e.total() - initial_energy_) / scale;
+void SolidRun::step_engine(long long count) {
+    for (long long k = 0; k < count; ++k) {
+        solid_step(model_, state_, record_.settings().dt);
+        record_.record_step(state_.time, model_.reference_position, state_.position);
+    }
 }
 
 void SolidRun::record_sample() {
     const SolidEnergies e = solid_energies(model_, state_);
-    const Momenta p = solid_momenta(model_, state_);
-    const double error = energy_error(e);
-    max_energy_error_ = std::max(max_energy_error_, error);
-    std::vector<double>& row = timeseries_.values;
-    for (double value : {state_.time, e.kinetic, e.strain, e.total(), error, p.linear[0],
-                         p.linear[1], p.linear[2], p.angular[0], p.angular[1], p.angular[2]})
-        row.push_back(value);
-    for (const Probe& probe : probes_)
+    const double error = record_.track_energy(terms(e));
+    const SolidSample sample{state_.time, e, solid_momenta(model_, state_), error};
+    std::vector<double>& row = record_.begin_sample(state_.step);
+    append_columns(solid_columns, sample, row);
+    for (const Probe& probe : record_.probes())
         for (int a = 0; a < 3; ++a) {
             const std::size_t k = 3 * static_cast<std::size_t>(probe.master) + a;
             row.push_back(state_.position[k] - model_.reference_position[k]);
         }
-    last_sample_step_ = state_.step;
 }
 
 void SolidRun::check() {
+    const RunSettings& settings = record_.settings();
     for (int i = 0; i < model_.masters; ++i)
         for (int a = 0; a < 3; ++a) {
             const std::size_t k = 3 * static_cast<std::size_t>(i) + a;
             if (!std::isfinite(state_.position[k]) || !std::isfinite(state_.velocity[k]))
-                fail("non-finite state at " + master_text(i) + ": the step is unstable; " +
-                     settings_.lower_safety_remedy());
+                fail("non-finite state at " + master_text(model_.reference_position, i) +
+                     ": the step is unstable; " + settings.lower_safety_remedy());
         }
-    const double error = energy_error(solid_energies(model_, state_));
-    max_energy_error_ = std::max(max_energy_error_, error);
-    if (error > settings_.energy_growth) {
+    const double error = record_.track_energy(terms(solid_energies(model_, state_)));
+    if (error > settings.energy_growth) {
         // The fastest master is where a growing instability shows first.
         int fastest = 0;
         double fastest_speed = -1.0;
@@ -97,23 +91,49 @@ void SolidRun::check() {
             if (speed > fastest_speed) fastest = i, fastest_speed = speed;
         }
         fail("energy drifted by " + format_number(100.0 * error) + " % of the initial " +
-             format_number(initial_energy_) +
-             " J (limit checks.energy_growth = " + format_number(settings_.energy_growth) +
-             "), fastest at " + master_text(fastest) + "; " + settings_.lower_safety_remedy());
+             format_number(record_.initial_energy()) +
+             " J (limit checks.energy_growth = " + format_number(settings.energy_growth) +
+             "), fastest at " + master_text(model_.reference_position, fastest) + "; " +
+             settings.lower_safety_remedy());
     }
-}
-
-std::string SolidRun::master_text(int master) const {
-    const double* x = &model_.reference_position[3 * static_cast<std::size_t>(master)];
-    return "master " + std::to_string(master) + " (reference " + format_number(x[0]) + ", " +
-           format_number(x[1]) + ", " + format_number(x[2]) + " m)";
 }
 
 void SolidRun::fail(const std::string& what) {
     // The failing state goes into the timeseries, so the output shows what went wrong.
-    if (last_sample_step_ != state_.step) record_sample();
-    throw NumericalFailure("step " + std::to_string(state_.step) +
-                           ", t = " + format_number(state_.time) + " s: " + what);
+    if (!record_.sampled_at(state_.step)) record_sample();
+    throw NumericalFailure(record_.failure_text(state_.step, state_.time, what));
+}
+
+void SolidRun::save(ArchiveWriter& archive) const {
+    archive.add("state.time", state_.time);
+    archive.add("state.step", state_.step);
+    archive.add("solid.position", state_.position);
+    archive.add("solid.velocity", state_.velocity);
+    archive.add("solid.force", state_.force);
+    archive.add("solid.slave_energy", state_.slave_energy);
+    archive.add("solid.slave_stress", state_.slave_stress);
+    record_.save(archive);
+}
+
+void SolidRun::restore(const ArchiveReader& archive) {
+    SolidState state = state_;
+    state.time = archive.scalar("state.time");
+    state.step = archive.integer("state.step");
+    for (auto [name, values] :
+         {std::pair{"solid.position", &state.position},
+          std::pair{"solid.velocity", &state.velocity}, std::pair{"solid.force", &state.force},
+          std::pair{"solid.slave_energy", &state.slave_energy},
+          std::pair{"solid.slave_stress", &state.slave_stress}}) {
+        std::vector<double> saved = archive.f64(name);
+        if (saved.size() != values->size())
+            throw InputError(archive.origin() + ": " + name + " has " +
+                             std::to_string(saved.size()) + " values, this scene's model " +
+                             std::to_string(values->size()) +
+                             "; allowed: a checkpoint of this scene with these overrides");
+        *values = std::move(saved);
+    }
+    record_.restore(archive);
+    state_ = std::move(state);
 }
 
 } // namespace hmps

@@ -1,10 +1,10 @@
 // A run of a [solid] scene in progress: the counterpart of Run (run.hpp) for the 3-D particle
-// solid. A separate class rather than a branch inside Run, so a shell run's loop is the same
-// code as before and pays nothing for the solid; both share the settings, probes, records and
-// failure messages, and summarize_run() reads either.
+// solid. It keeps its own model, state and engine step; the settings, probes, records, the
+// stepping loop and the failure line are the same RunRecord as a shell run's, and
+// summarize_run() reads either.
 #pragma once
 
-#include "run.hpp"
+#include "run_record.hpp"
 
 #include "engine/solid_diagnostics.hpp"
 #include "engine/solid_step.hpp"
@@ -23,43 +23,47 @@ class SolidRun {
     // As Run: steps with the fixed dt up to steps_to_reach(end_time), checking every
     // settings.check_interval steps and at every sample; throws NumericalFailure (one line:
     // step, time, what, where, what to change) with everything up to the failure recorded.
-    void advance_to(double end_time);
-    void advance_steps(long long count);
-    long long steps_to_reach(double end_time) const;
+    void advance_to(double end_time) { advance_to_step(steps_to_reach(end_time)); }
+    void advance_steps(long long count) { advance_to_step(state_.step + count); }
+    void advance_to_step(long long end_step);
+    long long steps_to_reach(double end_time) const { return record_.steps_to_reach(end_time); }
     // Throws NumericalFailure when the state is not finite or the energy drifted.
     void check();
 
     // |total - initial total| / |initial total| (a block has no loads and no damping).
-    double energy_error(const SolidEnergies& e) const;
+    double energy_error(const SolidEnergies& e) const { return record_.energy_error(terms(e)); }
+
+    // Between two steps, as Run::set_settings.
+    void set_settings(const RunSettings& settings) { record_.set_settings(settings); }
 
     const SolidModel& model() const { return model_; }
     const SolidState& state() const { return state_; }
-    const std::vector<Probe>& probes() const { return probes_; }
-    const RunSettings& settings() const { return settings_; }
-    const Timeseries& timeseries() const { return timeseries_; }
-    const std::vector<double>& step_times() const { return step_times_; } // index = step
-    const ProbeHistory& probe_history(std::size_t probe) const { return histories_[probe]; }
-    double initial_energy() const { return initial_energy_; }
-    double max_energy_error() const { return max_energy_error_; }
+    const RunRecord& record() const { return record_; }
+    const std::vector<Probe>& probes() const { return record_.probes(); }
+    const RunSettings& settings() const { return record_.settings(); }
+    const Timeseries& timeseries() const { return record_.timeseries(); }
+    const std::vector<double>& step_times() const { return record_.step_times(); }
+    const ProbeHistory& probe_history(std::size_t probe) const {
+        return record_.probe_history(probe);
+    }
+    double initial_energy() const { return record_.initial_energy(); }
+    double max_energy_error() const { return record_.max_energy_error(); }
+
+    // As Run::save and Run::restore.
+    void save(ArchiveWriter& archive) const;
+    void restore(const ArchiveReader& archive);
 
   private:
-    void advance_to_step(long long end_step);
-    void record_step();
+    template <class Body> friend void advance_run_to_step(Body&, RunRecord&, long long, long long);
+    // No loads and no damping: the balance is the total energy.
+    static EnergyTerms terms(const SolidEnergies& e) { return {e.total(), e.total(), 0.0, 0.0}; }
+    void step_engine(long long count);
     void record_sample();
     [[noreturn]] void fail(const std::string& what);
-    std::string master_text(int master) const;
 
     SolidModel model_;
     SolidState state_;
-    std::vector<Probe> probes_;
-    RunSettings settings_;
-    Timeseries timeseries_;
-    std::vector<double> step_times_;
-    std::vector<ProbeHistory> histories_;
-    double initial_energy_ = 0.0, max_energy_error_ = 0.0;
-    SampleSchedule schedule_;
-    long long last_sample_step_ = -1;
-    bool initial_state_checked_ = false;
+    RunRecord record_;
 };
 
 } // namespace hmps

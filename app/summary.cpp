@@ -10,12 +10,57 @@
 
 namespace hmps {
 
-RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& facts) {
-    const Model& model = run.model();
-    RunSummary summary;
+namespace {
+
+// What every run reports, from its record: the cost, the energy bookkeeping, and each probe's
+// peak and half period from the per-step history. displacement(master, u) gives a master's
+// final displacement.
+template <class Displacement>
+void fill_common(RunSummary& summary, const Scene& scene, const RunRecord& record, long long steps,
+                 double time, int masters, const RunFacts& facts, Displacement displacement) {
     summary.scene = scene.name;
     summary.ok = facts.failure.empty();
     summary.message = facts.failure;
+    summary.steps = steps;
+    summary.dt = record.settings().dt;
+    summary.dt_stable = facts.dt_stable;
+    summary.safety = scene.safety;
+    summary.threads = facts.threads;
+    summary.duration = facts.end_time;
+    summary.time_reached = time;
+    summary.wall_s = facts.wall_s;
+    summary.master_steps_per_s =
+        facts.wall_s > 0.0
+            ? static_cast<double>(masters) *
+                  static_cast<double>(facts.steps_taken >= 0 ? facts.steps_taken : steps) /
+                  facts.wall_s
+            : 0.0;
+    summary.energy_rel_error_max = record.max_energy_error();
+    summary.energy_initial = record.initial_energy();
+    for (std::size_t p = 0; p < record.probes().size(); ++p) {
+        const Probe& probe = record.probes()[p];
+        const ProbeHistory& history = record.probe_history(p);
+        ProbeSummary entry;
+        entry.name = probe.name;
+        entry.master = probe.master;
+        std::copy(probe.reference, probe.reference + 3, entry.reference);
+        displacement(probe.master, entry.displacement);
+        entry.first_peak = first_peak(record.step_times(), history.displacement_z);
+        const ZeroCrossings crossings = zero_crossings(record.step_times(), history.displacement_z);
+        entry.half_period = crossings.half_period;
+        entry.zero_crossings = crossings.count;
+        summary.probes.push_back(entry);
+    }
+}
+
+} // namespace
+
+RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& facts) {
+    const Model& model = run.model();
+    RunSummary summary;
+    fill_common(summary, scene, run.record(), run.state().step, run.state().time, model.masters,
+                facts,
+                [&](int master, double u[3]) { displacement(model, run.state(), master, u); });
     summary.masters = model.masters;
     summary.slaves = model.slaves;
     summary.spacing = model.spacing;
@@ -25,29 +70,15 @@ RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& fac
     summary.geometry = geometries[static_cast<int>(scene.shell.kind)];
     summary.cells[0] = facts.lattice.cells_x;
     summary.cells[1] = facts.lattice.cells_y;
-    summary.steps = run.state().step;
-    summary.dt = run.settings().dt;
-    summary.dt_stable = facts.dt_stable;
-    summary.safety = scene.safety;
     summary.rotations = model.rotations == Rotations::small ? "small" : "finite";
     summary.rotary_inertia_scaling = model.rotary_inertia_scaled;
     summary.rotary_inertia_reason = rotary_inertia_reason(scene, model);
     summary.director_hourglass = model.director_hourglass;
-    summary.threads = facts.threads;
-    summary.duration = facts.end_time;
-    summary.time_reached = run.state().time;
-    summary.wall_s = facts.wall_s;
-    summary.master_steps_per_s =
-        facts.wall_s > 0.0
-            ? static_cast<double>(model.masters) * static_cast<double>(summary.steps) / facts.wall_s
-            : 0.0;
-    summary.energy_rel_error_max = run.max_energy_error();
-    summary.energy_initial = run.initial_energy();
     summary.external_work = run.state().external_work;
     summary.dissipated = run.state().dissipated;
-    // Relaxation removes kinetic energy on purpose: no balance to report.
-    if (facts.relaxation) summary.energy_rel_error_max = std::numeric_limits<double>::quiet_NaN();
-    if (facts.relaxation)
+    if (facts.relaxation) {
+        // Relaxation removes kinetic energy on purpose: no balance to report.
+        summary.energy_rel_error_max = std::numeric_limits<double>::quiet_NaN();
         summary.static_solve =
             StaticSummary{facts.static_linear                           ? "linear"
                           : facts.static_method == StaticMethod::newton ? "newton"
@@ -59,19 +90,6 @@ RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& fac
                           facts.relaxation->residual,
                           facts.static_tolerance,
                           facts.static_linear};
-    for (std::size_t p = 0; p < run.probes().size(); ++p) {
-        const Probe& probe = run.probes()[p];
-        const ProbeHistory& history = run.probe_history(p);
-        ProbeSummary entry;
-        entry.name = probe.name;
-        entry.master = probe.master;
-        std::copy(probe.reference, probe.reference + 3, entry.reference);
-        displacement(model, run.state(), probe.master, entry.displacement);
-        entry.first_peak = first_peak(run.step_times(), history.displacement_z);
-        const ZeroCrossings crossings = zero_crossings(run.step_times(), history.displacement_z);
-        entry.half_period = crossings.half_period;
-        entry.zero_crossings = crossings.count;
-        summary.probes.push_back(entry);
     }
     return summary;
 }
@@ -79,9 +97,13 @@ RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& fac
 RunSummary summarize_run(const Scene& scene, const SolidRun& run, const RunFacts& facts) {
     const SolidModel& model = run.model();
     RunSummary summary;
-    summary.scene = scene.name;
-    summary.ok = facts.failure.empty();
-    summary.message = facts.failure;
+    fill_common(summary, scene, run.record(), run.state().step, run.state().time, model.masters,
+                facts, [&](int master, double u[3]) {
+                    for (int a = 0; a < 3; ++a) {
+                        const std::size_t k = 3 * static_cast<std::size_t>(master) + a;
+                        u[a] = run.state().position[k] - model.reference_position[k];
+                    }
+                });
     summary.masters = model.masters;
     summary.slaves = model.slaves;
     summary.spacing = std::min({model.spacing[0], model.spacing[1], model.spacing[2]});
@@ -89,39 +111,8 @@ RunSummary summarize_run(const Scene& scene, const SolidRun& run, const RunFacts
     summary.geometry = "block";
     for (int k = 0; k < 3; ++k)
         summary.cells[k] = model.counts[k] - 1;
-    summary.steps = run.state().step;
-    summary.dt = run.settings().dt;
-    summary.dt_stable = facts.dt_stable;
-    summary.safety = scene.safety;
     summary.rotations = "none";
     summary.rotary_inertia_reason = "no directors";
-    summary.threads = facts.threads;
-    summary.duration = facts.end_time;
-    summary.time_reached = run.state().time;
-    summary.wall_s = facts.wall_s;
-    summary.master_steps_per_s =
-        facts.wall_s > 0.0
-            ? static_cast<double>(model.masters) * static_cast<double>(summary.steps) / facts.wall_s
-            : 0.0;
-    summary.energy_rel_error_max = run.max_energy_error();
-    summary.energy_initial = run.initial_energy();
-    for (std::size_t p = 0; p < run.probes().size(); ++p) {
-        const Probe& probe = run.probes()[p];
-        const ProbeHistory& history = run.probe_history(p);
-        ProbeSummary entry;
-        entry.name = probe.name;
-        entry.master = probe.master;
-        std::copy(probe.reference, probe.reference + 3, entry.reference);
-        for (int a = 0; a < 3; ++a) {
-            const std::size_t k = 3 * static_cast<std::size_t>(probe.master) + a;
-            entry.displacement[a] = run.state().position[k] - model.reference_position[k];
-        }
-        entry.first_peak = first_peak(run.step_times(), history.displacement_z);
-        const ZeroCrossings crossings = zero_crossings(run.step_times(), history.displacement_z);
-        entry.half_period = crossings.half_period;
-        entry.zero_crossings = crossings.count;
-        summary.probes.push_back(entry);
-    }
     return summary;
 }
 

@@ -62,6 +62,9 @@ struct RunFacts {
     double dt_stable = 0.0; // s
     double end_time = 0.0;  // s
     double wall_s = 0.0;    // s spent stepping
+    // The steps wall_s paid for (a resumed or restored run took fewer than it reached); -1:
+    // all of them.
+    long long steps_taken = -1;
     int threads = 1;
     std::string failure;                    // empty when the run finished
     std::optional<StaticResult> relaxation; // a static solve
