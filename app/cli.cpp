@@ -32,7 +32,10 @@ enum class Flag {
     time_scale,
     size,
     output,
-    time
+    time,
+    checkpoint_interval,
+    resume,
+    from
 };
 
 struct FlagSpec {
@@ -57,6 +60,9 @@ constexpr FlagSpec flag_specs[] = {
     {Flag::size, "--size", "", true, "WxH in pixels, e.g. 1280x720"},
     {Flag::output, "--output", "-o", true, "a file"},
     {Flag::time, "--time", "", true, "a time in seconds >= 0"},
+    {Flag::checkpoint_interval, "--checkpoint-interval", "", true, "a time in seconds > 0"},
+    {Flag::resume, "--resume", "", true, "the output directory of a checkpointed run"},
+    {Flag::from, "--from", "", true, "the output directory of a checkpointed run"},
 };
 
 const FlagSpec& spec_of(Flag flag) {
@@ -68,13 +74,13 @@ std::vector<Flag> flags_of(CommandKind kind) {
     using enum Flag;
     switch (kind) {
     case CommandKind::run:
-        return {set, until, out, threads, quiet, vtk, vtk_interval};
+        return {set, until, out, threads, quiet, vtk, vtk_interval, checkpoint_interval, resume};
     case CommandKind::render:
-        return {frames, set, until, fps, time_scale, size, out, vtk, threads, quiet};
+        return {frames, set, until, fps, time_scale, size, out, vtk, threads, quiet, from};
     case CommandKind::record:
-        return {output, set, until, fps, time_scale, size, out, vtk, threads, quiet};
+        return {output, set, until, fps, time_scale, size, out, vtk, threads, quiet, from};
     case CommandKind::snapshot:
-        return {time, output, set, size, threads, quiet};
+        return {time, output, set, size, threads, quiet, from};
     default:
         return {};
     }
@@ -243,6 +249,15 @@ void apply_flag(const FlagSpec& spec, const std::string& value, CommandKind kind
     case Flag::time:
         options.time = parse_time(flag, value, true);
         break;
+    case Flag::checkpoint_interval:
+        options.checkpoint_interval = parse_time(flag, value, false);
+        break;
+    case Flag::resume:
+        options.resume = non_empty(flag, value, spec.allowed);
+        break;
+    case Flag::from:
+        options.from = non_empty(flag, value, spec.allowed);
+        break;
     }
 }
 
@@ -281,7 +296,8 @@ Command parse_command(CommandKind kind, const std::vector<std::string>& argument
             have_scene = true;
         }
     }
-    if (!have_scene)
+    // --resume and --from take the scene from the saved run.
+    if (!have_scene && !options.resume && !options.from)
         throw InputError(name + ": missing SCENE file; allowed: hmps " + name + " SCENE [" +
                          flag_list(kind) + "]");
     if (kind == CommandKind::render) require(options.frames.has_value(), kind, "--frames DIR");

@@ -30,6 +30,10 @@ struct CommandOptions {
     std::optional<std::string> frames;  // render: --frames DIR
     std::optional<std::string> output;  // record: the movie; snapshot: the image (-o FILE)
     std::optional<double> time;         // snapshot: s, >= 0
+
+    std::optional<double> checkpoint_interval; // run: s, > 0
+    std::optional<std::string> resume;         // run: --resume DIR
+    std::optional<std::string> from;           // snapshot, render, record: --from DIR
 };
 
 enum class CommandKind { help, keys, run, render, record, snapshot };

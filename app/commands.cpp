@@ -1,5 +1,6 @@
 #include "commands.hpp"
 
+#include "checkpoint.hpp"
 #include "errors.hpp"
 #include "movie_encoder.hpp"
 #include "number_format.hpp"
@@ -92,123 +93,163 @@ std::string frames_text(const RecordingStatistics& statistics, const std::string
            " frames/s)\n";
 }
 
-// `hmps run` of a scene with scene.static = true: dynamic relaxation to equilibrium instead of a
-// run in time; outputs as for a run, with the solve's statistics in the summary.
-// Why a static solve stopped short, and what to change.
-std::string static_failure(const StaticResult& result, const Scene& scene) {
-    const bool newton = scene.static_linear || scene.static_method == StaticMethod::newton;
-    const std::string residual = " (residual " + format_number(result.residual, "%.3g") +
-                                 ", tolerance " + format_number(scene.static_tolerance, "%.3g") +
-                                 ")";
-    if (scene.static_linear)
-        return "static solve: the linear system K0 u = f could not be solved to the tolerance" +
-               residual + "; the supports may leave a rigid motion free (add a constraint)";
-    if (result.round_off_floor)
-        return "static solve stopped after " + std::to_string(result.steps) + " Newton iterations" +
-               residual +
-               ": the residual fell far below its start, then stopped at the round-off floor "
-               "of the forces; raise static.tolerance above it, or for a linear-theory "
-               "reference use static.linear = true";
-    if (result.stalled)
-        return "static solve stalled after " + std::to_string(result.steps) +
-               (newton ? " Newton iterations" : " relaxation steps") + residual +
-               (newton ? ": the load increment was halved 12 times; raise static.load_steps "
-                         "(now " +
-                             std::to_string(scene.static_load_steps) +
-                             ") or check for an instability (buckling, a free rigid motion)"
-                       : ": the residual stopped falling; try static.method = \"newton\" "
-                         "or raise static.tolerance");
-    return "static solve did not converge in " + std::to_string(result.steps) +
-           (newton ? " Newton iterations" : " relaxation steps") + residual +
-           "; raise static.max_iterations or static.tolerance";
+// The time of a static solution in its VTK series: the end of the loads' ramps, or 1 (the
+// full load) when nothing ramps, so the reference at t = 0 and the solution never share one.
+double static_solution_time(const Session& session) {
+    return session.time() > 0.0 ? session.time() : 1.0;
 }
 
+// `hmps run` of a scene with scene.static = true: the equilibrium instead of a run in time;
+// outputs as for a run, with the solve's statistics in the summary.
 int execute_static(const CommandOptions& options, const Console& console, const Scene& scene) {
+    const std::string why = " is a static solve (scene.static = true), which ";
     if (options.until)
-        throw InputError("--until: " + scene.file +
-                         " is a static solve (scene.static = true), which has no end time; "
-                         "allowed: --until only for scenes run in time");
-    const fs::path directory = options.out.value_or("out/" + scene.name);
-    prepare_output_directory(directory);
-    std::unique_ptr<VtkSeries> vtk;
-    if (options.vtk) {
-        prepare_output_directory(*options.vtk, "--vtk");
-        vtk = std::make_unique<VtkSeries>(*options.vtk, scene.name);
-    }
-    Setup setup = build_setup(scene);
-    RunSettings settings;
-    settings.dt = setup.dt;
-    settings.output_interval = 1.0; // a run that never steps samples only its ends
-    settings.check_interval = scene.check_interval;
-    settings.energy_growth = scene.energy_growth;
-    settings.safety = scene.safety;
-    Run run(std::move(setup.model), std::move(setup.state), std::move(setup.probes), settings);
-    if (vtk) vtk->write(run.state().time, vtk_polydata(run.model(), run.state()));
-
-    StaticSettings solve;
-    solve.tolerance = scene.static_tolerance;
-    solve.max_steps = scene.static_max_iterations;
-    solve.load_steps = scene.static_load_steps;
-    RunFacts facts;
-    facts.lattice = setup.lattice;
-    facts.dt_stable = setup.dt_stable;
-    facts.threads = omp_get_max_threads();
-    facts.static_tolerance = scene.static_tolerance;
-    facts.static_linear = scene.static_linear;
-    facts.static_method = scene.static_method;
-    const auto start = std::chrono::steady_clock::now();
+        throw InputError("--until: " + scene.file + why +
+                         "has no end time; allowed: --until only for scenes run in time");
+    if (options.checkpoint_interval)
+        throw InputError("--checkpoint-interval: " + scene.file + why +
+                         "does not step; allowed: --checkpoint-interval only for scenes run "
+                         "in time");
+    Session session(options.scene, options.overrides);
+    const fs::path directory = run_output_directory(options, session);
+    const std::unique_ptr<VtkSeries> vtk = vtk_series(options, session);
+    if (vtk) vtk->write(0.0, session.vtk_text());
     try {
-        facts.relaxation = run.solve_static(solve, scene.static_method, scene.static_linear);
-        if (!facts.relaxation->converged) facts.failure = static_failure(*facts.relaxation, scene);
-    } catch (const NumericalFailure& failure) {
-        facts.failure = failure.what();
+        session.solve_static();
+    } catch (const NumericalFailure&) {
+        // Kept by the session for the summary.
     }
-    facts.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    facts.end_time = run.state().time;
-    if (vtk) vtk->write(run.state().time, vtk_polydata(run.model(), run.state()));
-
-    const RunSummary summary = summarize_run(scene, run, facts);
-    if (!summary.ok) console.err << "hmps: numerical failure: " << summary.message << "\n";
-    write_run_outputs(directory, run.timeseries(), summary);
-    if (options.quiet) return summary.ok ? exit_ok : exit_numerical_failure;
-    console.out << summary_text(summary);
-    if (vtk)
-        console.out << "  " << vtk->files() << " VTK files and "
-                    << (vtk->directory() / vtk->collection_file()).string() << "\n";
-    console.out << "  outputs in " << directory.string() << "\n";
-    return summary.ok ? exit_ok : exit_numerical_failure;
+    if (vtk) vtk->write(static_solution_time(session), session.vtk_text());
+    return finish_run(session, directory, options, console, "", vtk.get());
 }
 
 // render and record draw a run in time, which a static scene does not have.
 void require_time_run(const Session& session, const std::string& command) {
     if (session.scene().static_solve)
         throw InputError(session.scene().file + ": scene.static: hmps " + command +
-                         " draws a run in time; allowed: hmps run for a static solve, or "
-                         "--set scene.static=false --set scene.duration=T");
+                         " draws a run in time; allowed: hmps run or hmps snapshot for a static "
+                         "solve, or --set scene.static=false --set scene.duration=T");
 }
 
-} // namespace
+// The checkpointed run behind --resume or --from: where its checkpoints are, their index, and
+// the last one's identity, its scene file checked unchanged.
+struct SavedRun {
+    fs::path directory;
+    std::vector<CheckpointEntry> entries;
+    CheckpointIdentity identity;
+    fs::path last() const { return directory / entries.back().file; }
+};
 
-int execute_run(const CommandOptions& options, const Console& console) {
-    set_threads(options);
-    {
-        const Scene scene = load_scene(options.scene, options.overrides);
-        if (scene.static_solve) return execute_static(options, console, scene);
+SavedRun open_saved_run(const CommandOptions& options, const std::string& given,
+                        const std::string& flag) {
+    SavedRun saved;
+    saved.directory = find_checkpoints(given, flag);
+    saved.entries = read_checkpoint_index(saved.directory);
+    const ArchiveReader last = read_checkpoint(saved.last());
+    saved.identity = read_identity(last);
+    std::error_code error;
+    if (!options.scene.empty() && !fs::equivalent(options.scene, saved.identity.scene_file, error))
+        throw InputError(flag + " " + given + ": a run of " + saved.identity.scene_file +
+                         ", not of " + options.scene + "; allowed: no SCENE, or the saved run's");
+    require_same_scene(saved.identity, last.origin());
+    return saved;
+}
+
+// The session a drawing command steps: the scene's from t = 0, or with --from the saved run's,
+// drawn from its checkpoints. Overrides with --from may change only the picture.
+std::unique_ptr<Session> open_session(const CommandOptions& options, std::optional<double> until) {
+    if (!options.from) return std::make_unique<Session>(options.scene, options.overrides, until);
+    const SavedRun saved = open_saved_run(options, *options.from, "--from");
+    std::vector<std::string> overrides = saved.identity.overrides;
+    for (const std::string& assignment : options.overrides) {
+        if (!assignment.starts_with("render.") && !assignment.starts_with("camera."))
+            throw InputError("--set " + assignment +
+                             ": with --from the physics is the saved run's; allowed: render.* "
+                             "and camera.* keys (and the flags for them)");
+        overrides.push_back(assignment);
     }
-    Session session(options.scene, options.overrides, options.until);
-    const fs::path directory = run_output_directory(options, session);
+    auto session = std::make_unique<Session>(saved.identity.scene_file, overrides,
+                                             options.until ? options.until : saved.identity.until);
+    session->draw_from(saved.directory, saved.entries);
+    return session;
+}
+
+// Steps a session to its end with the VTK series and checkpoints of `hmps run`, then writes
+// the outputs.
+int run_to_end(Session& session, const fs::path& directory, const CommandOptions& options,
+               const Console& console) {
     const std::unique_ptr<VtkSeries> vtk = vtk_series(options, session);
     const double end_time = session.end_time();
     const FrameSchedule schedule =
         vtk ? every(options.vtk_interval.value_or(session.settings().output_interval), end_time)
             : every(end_time / progress_slices, end_time);
     record(session, schedule, {nullptr, vtk.get()}, console);
-    return finish_run(session, directory, options, console, "", vtk.get());
+    if (session.failure().empty()) session.write_checkpoint();
+    std::string recorded;
+    if (const CheckpointWriter* checkpoints = session.checkpoints())
+        recorded = "  " + std::to_string(checkpoints->entries().size()) + " checkpoints in " +
+                   checkpoints->directory().string() + " (the last " +
+                   format_number(static_cast<double>(checkpoints->last_bytes()) / 1e6, "%.3g") +
+                   " MB, written in " + format_number(session.checkpoint_seconds(), "%.3g") +
+                   " s)\n";
+    return finish_run(session, directory, options, console, recorded, vtk.get());
+}
+
+// `hmps run --resume DIR`: the saved run's scene and overrides, its last checkpoint restored,
+// on to the end (--until moves it) with the same checkpoint interval.
+int execute_resume(const CommandOptions& options, const Console& console) {
+    if (!options.overrides.empty())
+        throw InputError("--set: --resume continues the saved run with its scene and overrides; "
+                         "allowed: no --set (start a new run to change the scene)");
+    if (options.checkpoint_interval)
+        throw InputError("--checkpoint-interval: --resume keeps the saved run's interval; "
+                         "allowed: no --checkpoint-interval with --resume");
+    const SavedRun saved = open_saved_run(options, *options.resume, "--resume");
+    Session session(saved.identity.scene_file, saved.identity.overrides,
+                    options.until ? options.until : saved.identity.until);
+    session.restore(read_checkpoint(saved.last()));
+    // The run's own output directory, unless --out moves the rest of it elsewhere.
+    const fs::path given = *options.resume;
+    const fs::path original = saved.directory == checkpoint_directory(given)
+                                  ? given
+                                  : (given.has_parent_path() ? given.parent_path() : ".");
+    const fs::path directory = options.out.value_or(original.string());
+    prepare_output_directory(directory);
+    std::error_code error;
+    const bool same_place = !options.out || fs::equivalent(directory, original, error);
+    session.write_checkpoints(std::make_unique<CheckpointWriter>(
+                                  checkpoint_directory(directory),
+                                  same_place ? saved.entries : std::vector<CheckpointEntry>{}),
+                              saved.identity.interval);
+    return run_to_end(session, directory, options, console);
+}
+
+} // namespace
+
+int execute_run(const CommandOptions& options, const Console& console) {
+    set_threads(options);
+    if (options.resume) return execute_resume(options, console);
+    {
+        const Scene scene = load_scene(options.scene, options.overrides);
+        if (scene.static_solve) return execute_static(options, console, scene);
+    }
+    Session session(options.scene, options.overrides, options.until);
+    const fs::path directory = run_output_directory(options, session);
+    if (options.checkpoint_interval && *options.checkpoint_interval < session.settings().dt)
+        throw InputError("--checkpoint-interval: " + format_number(*options.checkpoint_interval) +
+                         " s is shorter than the step, " + format_number(session.settings().dt) +
+                         " s; allowed: an interval of at least one step");
+    if (options.checkpoint_interval)
+        session.write_checkpoints(
+            std::make_unique<CheckpointWriter>(checkpoint_directory(directory)),
+            *options.checkpoint_interval);
+    return run_to_end(session, directory, options, console);
 }
 
 int execute_render(const CommandOptions& options, const Console& console) {
     set_drawing_threads(options);
-    Session session(options.scene, options.overrides, options.until);
+    const std::unique_ptr<Session> opened = open_session(options, options.until);
+    Session& session = *opened;
     require_time_run(session, "render");
     const fs::path directory = run_output_directory(options, session);
     prepare_output_directory(*options.frames, "--frames");
@@ -225,7 +266,8 @@ int execute_render(const CommandOptions& options, const Console& console) {
 
 int execute_record(const CommandOptions& options, const Console& console) {
     set_drawing_threads(options);
-    Session session(options.scene, options.overrides, options.until);
+    const std::unique_ptr<Session> opened = open_session(options, options.until);
+    Session& session = *opened;
     require_time_run(session, "record");
     const fs::path directory = run_output_directory(options, session);
     const std::unique_ptr<VtkSeries> vtk = vtk_series(options, session);
@@ -251,12 +293,31 @@ int execute_snapshot(const CommandOptions& options, const Console& console) {
     set_drawing_threads(options);
     const double time = *options.time;
     // The snapshot time is the run's end time (it spaces the samples the overlay plots); at
-    // t = 0 nothing runs and the scene's duration serves.
-    Session session(options.scene, options.overrides,
-                    time > 0.0 ? std::optional<double>(time) : std::nullopt);
-    if (time > 0.0) require_time_run(session, "snapshot --time");
+    // t = 0 nothing runs and the scene's duration serves. A saved run keeps its own.
+    const std::unique_ptr<Session> opened =
+        open_session(options, time > 0.0 ? std::optional<double>(time) : std::nullopt);
+    Session& session = *opened;
     prepare_parent_directory(*options.output);
-    if (time > 0.0 && !record(session, every(time / progress_slices, time), {}, console)) {
+    // A static scene shows its reference at t = 0 and its solution at any later time.
+    bool reached = true;
+    if (time > 0.0 && session.scene().static_solve) {
+        try {
+            session.solve_static();
+        } catch (const NumericalFailure&) {
+            reached = false;
+        }
+    } else if (time > 0.0 && options.from) {
+        // One advance: it restores the last checkpoint before the time and steps only the rest.
+        try {
+            session.advance_to(time);
+            session.check();
+        } catch (const NumericalFailure&) {
+            reached = false;
+        }
+    } else if (time > 0.0) {
+        reached = record(session, every(time / progress_slices, time), {}, console).has_value();
+    }
+    if (!reached) {
         console.err << "hmps: numerical failure: " << session.failure() << "\n";
         return exit_numerical_failure;
     }

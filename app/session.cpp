@@ -1,6 +1,7 @@
 #include "session.hpp"
 
 #include "errors.hpp"
+#include "number_format.hpp"
 #include "output.hpp"
 #include "scene_setup.hpp"
 #include "vtk_output.hpp"
@@ -45,21 +46,50 @@ std::vector<float> column_values(const Timeseries& timeseries, const std::string
     return values;
 }
 
+// Why a static solve stopped short, and what to change.
+std::string static_failure(const StaticResult& result, const Scene& scene) {
+    const bool newton = scene.static_linear || scene.static_method == StaticMethod::newton;
+    const std::string residual = " (residual " + format_number(result.residual, "%.3g") +
+                                 ", tolerance " + format_number(scene.static_tolerance, "%.3g") +
+                                 ")";
+    if (scene.static_linear)
+        return "static solve: the linear system K0 u = f could not be solved to the tolerance" +
+               residual + "; the supports may leave a rigid motion free (add a constraint)";
+    if (result.round_off_floor)
+        return "static solve stopped after " + std::to_string(result.steps) + " Newton iterations" +
+               residual +
+               ": the residual fell far below its start, then stopped at the round-off floor "
+               "of the forces; raise static.tolerance above it, or for a linear-theory "
+               "reference use static.linear = true";
+    if (result.stalled)
+        return "static solve stalled after " + std::to_string(result.steps) +
+               (newton ? " Newton iterations" : " relaxation steps") + residual +
+               (newton ? ": the load increment was halved 12 times; raise static.load_steps "
+                         "(now " +
+                             std::to_string(scene.static_load_steps) +
+                             ") or check for an instability (buckling, a free rigid motion)"
+                       : ": the residual stopped falling; try static.method = \"newton\" "
+                         "or raise static.tolerance");
+    return "static solve did not converge in " + std::to_string(result.steps) +
+           (newton ? " Newton iterations" : " relaxation steps") + residual +
+           "; raise static.max_iterations or static.tolerance";
+}
+
 } // namespace
 
 Session::Session(std::string scene_file, std::vector<std::string> overrides,
                  std::optional<double> until)
     : scene_file_(std::move(scene_file)), overrides_(std::move(overrides)), until_(until),
-      scene_(load_scene(scene_file_, overrides_)) {
-    build_run();
-}
+      scene_(load_scene(scene_file_, overrides_)), run_(build_run()) {}
 
 Session::~Session() = default;
 
-void Session::build_run() {
+std::variant<Run, SolidRun> Session::build_run() {
     RunSettings settings;
-    settings.output_interval =
-        scene_.output_interval > 0.0 ? scene_.output_interval : end_time() / 500.0;
+    // A static solve never steps: it samples only its ends.
+    settings.output_interval = scene_.static_solve            ? 1.0
+                               : scene_.output_interval > 0.0 ? scene_.output_interval
+                                                              : end_time() / 500.0;
     settings.check_interval = scene_.check_interval;
     settings.energy_growth = scene_.energy_growth;
     settings.safety = scene_.safety;
@@ -68,63 +98,62 @@ void Session::build_run() {
         settings.dt = setup.dt;
         lattice_ = {};
         dt_stable_ = setup.dt_stable;
-        run_.reset();
-        solid_run_ = std::make_unique<SolidRun>(std::move(setup.model), std::move(setup.state),
-                                                std::move(setup.probes), settings);
-    } else {
-        Setup setup = build_setup(scene_);
-        settings.dt = setup.dt;
-        lattice_ = setup.lattice;
-        dt_stable_ = setup.dt_stable;
-        solid_run_.reset();
-        run_ = std::make_unique<Run>(std::move(setup.model), std::move(setup.state),
-                                     std::move(setup.probes), settings);
+        return std::variant<Run, SolidRun>(std::in_place_type<SolidRun>, std::move(setup.model),
+                                           std::move(setup.state), std::move(setup.probes),
+                                           settings);
     }
-    failure_.clear();
-    stepping_seconds_ = 0.0;
-    running_ = false;
+    Setup setup = build_setup(scene_);
+    settings.dt = setup.dt;
+    lattice_ = setup.lattice;
+    dt_stable_ = setup.dt_stable;
+    return std::variant<Run, SolidRun>(std::in_place_type<Run>, std::move(setup.model),
+                                       std::move(setup.state), std::move(setup.probes), settings);
 }
 
 const Run& Session::run() const {
-    if (!run_) throw std::logic_error("Session::run(): " + scene_.file + " is a [solid] scene");
-    return *run_;
+    if (const Run* run = std::get_if<Run>(&run_)) return *run;
+    throw std::logic_error("Session::run(): " + scene_.file + " is a [solid] scene");
+}
+
+Run& Session::mutable_run() {
+    if (Run* run = std::get_if<Run>(&run_)) return *run;
+    throw std::logic_error("Session::mutable_run(): " + scene_.file + " is a [solid] scene");
 }
 
 const SolidRun& Session::solid_run() const {
-    if (!solid_run_)
-        throw std::logic_error("Session::solid_run(): " + scene_.file + " is a [shell] scene");
-    return *solid_run_;
+    if (const SolidRun* run = std::get_if<SolidRun>(&run_)) return *run;
+    throw std::logic_error("Session::solid_run(): " + scene_.file + " is a [shell] scene");
+}
+
+const RunRecord& Session::record() const {
+    return std::visit([](const auto& run) -> const RunRecord& { return run.record(); }, run_);
 }
 
 double Session::time() const {
-    return solid_run_ ? solid_run_->state().time : run_->state().time;
+    return std::visit([](const auto& run) { return run.state().time; }, run_);
 }
 
 long long Session::steps() const {
-    return solid_run_ ? solid_run_->state().step : run_->state().step;
+    return std::visit([](const auto& run) { return run.state().step; }, run_);
 }
 
-const RunSettings& Session::settings() const {
-    return solid_run_ ? solid_run_->settings() : run_->settings();
+void Session::set_settings(const RunSettings& settings) {
+    std::visit([&](auto& run) { run.set_settings(settings); }, run_);
 }
 
 const Timeseries& Session::timeseries() const {
-    return solid_run_ ? solid_run_->timeseries() : run_->timeseries();
+    return record().timeseries();
 }
 
 const std::vector<Probe>& Session::probes() const {
-    return solid_run_ ? solid_run_->probes() : run_->probes();
+    return record().probes();
 }
 
-// advance_run takes the Run or the SolidRun.
-template <class Advance> void Session::advance(Advance advance_run) {
+template <class Action> void Session::guarded(Action action) {
     if (!failure_.empty()) throw NumericalFailure(failure_);
     const auto start = std::chrono::steady_clock::now();
     try {
-        if (solid_run_)
-            advance_run(*solid_run_);
-        else
-            advance_run(*run_);
+        action();
     } catch (const NumericalFailure& failure) {
         failure_ = failure.what();
     }
@@ -133,25 +162,71 @@ template <class Advance> void Session::advance(Advance advance_run) {
     if (!failure_.empty()) throw NumericalFailure(failure_);
 }
 
+long long Session::next_checkpoint_step() const {
+    return record().steps_to_reach(static_cast<double>(checkpoints_taken_ + 1) *
+                                   checkpoint_interval_);
+}
+
+void Session::advance_to_step(long long end_step) {
+    restore_saved_before(end_step);
+    if (!failure_.empty()) throw NumericalFailure(failure_);
+    while (steps() < end_step) {
+        const long long stop = checkpoints_ ? std::min(end_step, next_checkpoint_step()) : end_step;
+        const long long before = steps();
+        const auto advance_run = [stop](auto& run) { run.advance_to_step(stop); };
+        try {
+            guarded([&] { std::visit(advance_run, run_); });
+        } catch (const NumericalFailure&) {
+            steps_taken_ += steps() - before;
+            throw;
+        }
+        steps_taken_ += steps() - before;
+        // Outside the stepping time: a checkpoint is an output, not part of the run's cost.
+        if (checkpoints_ && steps() >= next_checkpoint_step()) {
+            write_checkpoint();
+            while (next_checkpoint_step() <= steps())
+                ++checkpoints_taken_;
+        }
+    }
+}
+
 void Session::tick(double wall_seconds) {
     if (!running_ || wall_seconds <= 0.0) return;
     advance_to(time() + wall_seconds * scene_.render.time_scale);
 }
 
 void Session::step(long long count) {
-    advance([count](auto& run) { run.advance_steps(count); });
+    advance_to_step(steps() + count);
 }
 
 void Session::advance_to(double time) {
-    advance([time](auto& run) { run.advance_to(time); });
+    advance_to_step(record().steps_to_reach(time));
 }
 
 void Session::check() {
-    advance([](auto& run) { run.check(); });
+    guarded([&] { std::visit([](auto& run) { run.check(); }, run_); });
+}
+
+void Session::solve_static() {
+    Run& run = mutable_run();
+    StaticSettings solve;
+    solve.tolerance = scene_.static_tolerance;
+    solve.max_steps = scene_.static_max_iterations;
+    solve.load_steps = scene_.static_load_steps;
+    guarded([&] {
+        static_result_ = run.solve_static(solve, scene_.static_method, scene_.static_linear);
+        if (!static_result_->converged)
+            throw NumericalFailure(static_failure(*static_result_, scene_));
+    });
 }
 
 void Session::reset() {
-    build_run();
+    run_ = build_run();
+    failure_.clear();
+    static_result_.reset();
+    stepping_seconds_ = 0.0;
+    steps_taken_ = 0;
+    running_ = false;
 }
 
 void Session::set_parameter(const std::string& key, const std::string& value) {
@@ -180,16 +255,21 @@ render::FrameInfo Session::frame_info() const {
     info.scene = scene_.name;
     info.time = time();
     info.step = steps();
-    if (solid_run_) {
-        const SolidEnergies e = solid_energies(solid_run_->model(), solid_run_->state());
-        info.solid = true;
-        info.energies.kinetic_translational = e.kinetic;
-        info.energies.membrane = e.strain; // shown as the strain energy (FrameInfo::solid)
-        info.energy_error = solid_run_->energy_error(e);
-    } else {
-        info.energies = energies(run_->model(), state());
-        info.energy_error = run_->energy_error(info.energies);
-    }
+    std::visit(
+        [&](const auto& run) {
+            using Kind = std::decay_t<decltype(run)>;
+            if constexpr (std::is_same_v<Kind, SolidRun>) {
+                const SolidEnergies e = solid_energies(run.model(), run.state());
+                info.solid = true;
+                info.energies.kinetic_translational = e.kinetic;
+                info.energies.membrane = e.strain; // shown as the strain energy (FrameInfo::solid)
+                info.energy_error = run.energy_error(e);
+            } else {
+                info.energies = energies(run.model(), run.state());
+                info.energy_error = run.energy_error(info.energies);
+            }
+        },
+        run_);
     info.steps_per_second =
         stepping_seconds_ > 0.0 ? static_cast<double>(steps()) / stepping_seconds_ : 0.0;
     for (const Probe& probe : probes())
@@ -216,22 +296,28 @@ render::Image Session::frame() {
         renderer_->resize(settings.width, settings.height);
     }
     const render::FrameInfo info = frame_info();
-    if (solid_run_)
-        return renderer_->draw(solid_run_->model(), solid_run_->state(), settings.draw,
-                               settings.camera, &info);
-    return renderer_->draw(run_->model(), state(), settings.draw, settings.camera, &info);
+    return std::visit(
+        [&](const auto& run) {
+            return renderer_->draw(run.model(), run.state(), settings.draw, settings.camera, &info);
+        },
+        run_);
 }
 
 RunSummary Session::summary() const {
     RunFacts facts;
     facts.lattice = lattice_;
     facts.dt_stable = dt_stable_;
-    facts.end_time = end_time();
+    // A static solve has no end time: it reports the time of its solution.
+    facts.end_time = scene_.static_solve ? time() : end_time();
     facts.wall_s = stepping_seconds_;
+    facts.steps_taken = steps_taken_;
     facts.threads = omp_get_max_threads();
     facts.failure = failure_;
-    return solid_run_ ? summarize_run(scene_, *solid_run_, facts)
-                      : summarize_run(scene_, *run_, facts);
+    facts.relaxation = static_result_;
+    facts.static_tolerance = scene_.static_tolerance;
+    facts.static_linear = scene_.static_linear;
+    facts.static_method = scene_.static_method;
+    return std::visit([&](const auto& run) { return summarize_run(scene_, run, facts); }, run_);
 }
 
 void Session::write_run_outputs(const std::filesystem::path& directory) const {
@@ -239,12 +325,73 @@ void Session::write_run_outputs(const std::filesystem::path& directory) const {
 }
 
 std::string Session::vtk_text() const {
-    return solid_run_ ? vtk_unstructured_grid(solid_run_->model(), solid_run_->state())
-                      : vtk_polydata(run_->model(), run_->state());
+    return std::visit(
+        [](const auto& run) {
+            if constexpr (std::is_same_v<std::decay_t<decltype(run)>, SolidRun>)
+                return vtk_unstructured_grid(run.model(), run.state());
+            else
+                return vtk_polydata(run.model(), run.state());
+        },
+        run_);
 }
 
 const char* Session::vtk_extension() const {
-    return solid_run_ ? vtk_unstructured_extension : vtk_polydata_extension;
+    return solid() ? vtk_unstructured_extension : vtk_polydata_extension;
+}
+
+CheckpointIdentity Session::identity(double interval) const {
+    CheckpointIdentity identity;
+    identity.scene_file = std::filesystem::absolute(scene_file_).lexically_normal().string();
+    identity.overrides = overrides_;
+    identity.until = until_;
+    identity.interval = interval;
+    identity.body = solid() ? "solid" : "shell";
+    identity.scene_hash = scene_hash(scene_file_, overrides_);
+    return identity;
+}
+
+void Session::write_checkpoints(std::unique_ptr<CheckpointWriter> writer, double interval) {
+    checkpoints_ = std::move(writer);
+    checkpoint_interval_ = interval;
+    checkpoint_identity_ = identity(interval);
+    // A restored run continues with the next multiple of the interval after its state.
+    checkpoints_taken_ = 0;
+    while (next_checkpoint_step() <= steps())
+        ++checkpoints_taken_;
+}
+
+void Session::write_checkpoint() {
+    if (!checkpoints_) return;
+    if (!checkpoints_->entries().empty() && checkpoints_->entries().back().step == steps()) return;
+    const auto start = std::chrono::steady_clock::now();
+    ArchiveWriter archive(checkpoint_format_version);
+    add_identity(archive, checkpoint_identity_);
+    std::visit([&](const auto& run) { run.save(archive); }, run_);
+    checkpoints_->write(steps(), time(), archive.bytes());
+    checkpoint_seconds_ =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void Session::restore(const ArchiveReader& checkpoint) {
+    const std::string body = checkpoint.text("identity.body");
+    if (body != (solid() ? "solid" : "shell"))
+        throw InputError(checkpoint.origin() + ": a checkpoint of a " + body +
+                         " scene; allowed: a checkpoint of this scene");
+    std::visit([&](auto& run) { run.restore(checkpoint); }, run_);
+    failure_.clear();
+}
+
+void Session::draw_from(std::filesystem::path directory, std::vector<CheckpointEntry> saved) {
+    saved_directory_ = std::move(directory);
+    saved_ = std::move(saved);
+}
+
+void Session::restore_saved_before(long long end_step) {
+    if (!failure_.empty()) return;
+    const CheckpointEntry* nearest = nullptr;
+    for (const CheckpointEntry& entry : saved_)
+        if (entry.step <= end_step && entry.step > steps()) nearest = &entry;
+    if (nearest) restore(read_checkpoint(saved_directory_ / nearest->file));
 }
 
 } // namespace hmps

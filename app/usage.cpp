@@ -63,6 +63,23 @@ const char* const run_outputs =
     "A scene with scene.static = true is solved for static equilibrium by dynamic\n"
     "relaxation (exit 3 when it does not converge within static.max_iterations).\n";
 
+const char* const checkpoint_options =
+    "  --checkpoint-interval T  also save the whole run every T simulated seconds\n"
+    "                   (> 0) and at the end, as DIR/checkpoints/NNNNNNNNN.ckpt and\n"
+    "                   DIR/checkpoints/index.txt (docs/checkpoint.md)\n"
+    "  --resume DIR     continue the checkpointed run in DIR from its last\n"
+    "                   checkpoint, with its scene, overrides and interval (no SCENE,\n"
+    "                   no --set): the same bits as the run uninterrupted, on any\n"
+    "                   --threads; a changed scene file is refused. Outputs go to DIR\n"
+    "                   unless --out; --until moves the end\n";
+
+const char* const from_option =
+    "  --from DIR       draw the checkpointed run in DIR (hmps run\n"
+    "                   --checkpoint-interval) instead of simulating from t = 0: each\n"
+    "                   time starts from the last checkpoint at or before it. The scene\n"
+    "                   and overrides are the run's (SCENE may be left out); --set may\n"
+    "                   change only render.* and camera.* keys\n";
+
 const char* const exit_codes =
     "Exit codes: 0 ok, 2 bad input, 3 numerical failure (outputs up to it still\n"
     "written), 1 internal error. A progress bar is drawn on stderr when it is a\n"
@@ -71,7 +88,10 @@ const char* const exit_codes =
 std::string run_usage() {
     return std::string("Usage: hmps run SCENE [--set KEY=VALUE]... [--until T] [--out DIR] "
                        "[--threads N]\n"
-                       "                  [--quiet] [--vtk DIR [--vtk-interval T]]\n"
+                       "                  [--quiet] [--vtk DIR [--vtk-interval T]] "
+                       "[--checkpoint-interval T]\n"
+                       "       hmps run --resume DIR [--until T] [--out DIR] [--threads N] "
+                       "[--quiet]\n"
                        "\n"
                        "Simulates the scene file SCENE and writes its results.\n"
                        "\n"
@@ -85,7 +105,7 @@ std::string run_usage() {
            "                   masters, lattice cells as hexahedra, displacement, velocity)\n"
            "  --vtk-interval T simulated seconds between VTK files (> 0; default the\n"
            "                   timeseries interval, output.interval)\n" +
-           run_threads_option + quiet_help_options +
+           checkpoint_options + run_threads_option + quiet_help_options +
            "\n"
            "Outputs in DIR (each written completely or not at all):\n" +
            run_outputs + "\n" + exit_codes;
@@ -107,8 +127,8 @@ std::string render_usage() {
            "\n"
            "Options:\n"
            "  --frames DIR     directory for the PNG frames, created if missing (required)\n" +
-           frame_options + common_options + until_option + out_option + drawing_threads_option +
-           quiet_help_options + "\n" + exit_codes;
+           frame_options + common_options + until_option + out_option + from_option +
+           drawing_threads_option + quiet_help_options + "\n" + exit_codes;
 }
 
 std::string record_usage() {
@@ -135,8 +155,8 @@ std::string record_usage() {
            "Options:\n"
            "  -o, --output FILE  the movie, .mp4 or .gif (required); its directory is\n"
            "                   created if missing\n" +
-           frame_options + common_options + until_option + out_option + drawing_threads_option +
-           quiet_help_options + "\n" + exit_codes;
+           frame_options + common_options + until_option + out_option + from_option +
+           drawing_threads_option + quiet_help_options + "\n" + exit_codes;
 }
 
 std::string snapshot_usage() {
@@ -147,14 +167,16 @@ std::string snapshot_usage() {
                "\n"
                "Simulates the scene to time T and writes one frame of that state as a\n"
                "PNG (written to a temporary name and renamed). The [render] and\n"
-               "[camera] tables of the scene choose what is drawn and how.\n"
+               "[camera] tables of the scene choose what is drawn and how. A static scene\n"
+               "(scene.static = true) is solved instead: T = 0 draws its reference, any\n"
+               "later T the solution.\n"
                "\n"
                "Options:\n"
                "  --time T         simulated time of the picture (>= 0, required): the\n"
                "                   first state at or after T\n"
                "  -o, --output FILE  the image, a .png (required)\n"
                "  --size WxH       image size in pixels, 16..8192 each (default 1280x720)\n") +
-           common_options + drawing_threads_option + quiet_help_options + "\n" +
+           common_options + from_option + drawing_threads_option + quiet_help_options + "\n" +
            "Exit codes: 0 ok, 2 bad input, 3 numerical failure before T (no image), 1\n"
            "internal error.\n";
 }
