@@ -32,7 +32,8 @@ enum class Flag {
     time_scale,
     size,
     output,
-    time
+    time,
+    replay
 };
 
 struct FlagSpec {
@@ -57,6 +58,7 @@ constexpr FlagSpec flag_specs[] = {
     {Flag::size, "--size", "", true, "WxH in pixels, e.g. 1280x720"},
     {Flag::output, "--output", "-o", true, "a file"},
     {Flag::time, "--time", "", true, "a time in seconds >= 0"},
+    {Flag::replay, "--replay", "", true, "a changes.jsonl file written by a run"},
 };
 
 const FlagSpec& spec_of(Flag flag) {
@@ -68,7 +70,7 @@ std::vector<Flag> flags_of(CommandKind kind) {
     using enum Flag;
     switch (kind) {
     case CommandKind::run:
-        return {set, until, out, threads, quiet, vtk, vtk_interval};
+        return {set, until, out, threads, quiet, vtk, vtk_interval, replay};
     case CommandKind::render:
         return {frames, set, until, fps, time_scale, size, out, vtk, threads, quiet};
     case CommandKind::record:
@@ -243,6 +245,9 @@ void apply_flag(const FlagSpec& spec, const std::string& value, CommandKind kind
     case Flag::time:
         options.time = parse_time(flag, value, true);
         break;
+    case Flag::replay:
+        options.replay = non_empty(flag, value, spec.allowed);
+        break;
     }
 }
 
@@ -302,11 +307,20 @@ Command parse_command_line(const std::vector<std::string>& arguments) {
     const std::string& first = arguments[0];
     if (first == "--help" || first == "-h" || first == "help") return Command{};
     if (first == "keys") {
-        if (arguments.size() > 1)
-            throw InputError("keys: unexpected argument \"" + arguments[1] +
-                             "\"; allowed: no arguments");
+        if (arguments.size() > 2)
+            throw InputError("keys: unexpected argument \"" + arguments[2] +
+                             "\"; allowed: hmps keys [PATTERN], hmps keys --help");
         Command command;
         command.kind = CommandKind::keys;
+        if (arguments.size() == 2) {
+            if (arguments[1] == "--help" || arguments[1] == "-h")
+                command.help = true;
+            else if (arguments[1].starts_with("-"))
+                throw InputError("keys: unknown flag \"" + arguments[1] +
+                                 "\"; allowed: PATTERN, --help");
+            else
+                command.options.key_pattern = arguments[1];
+        }
         return command;
     }
     for (CommandKind kind :
@@ -324,7 +338,16 @@ int run_command_line(const std::vector<std::string>& arguments, std::ostream& ou
             return exit_ok;
         }
         if (command.kind == CommandKind::keys) {
-            out << keys_markdown();
+            const std::string& pattern = command.options.key_pattern;
+            if (command.help) {
+                out << command_usage_text("keys");
+                return exit_ok;
+            }
+            if (!any_key_matches(pattern))
+                throw InputError("keys: no key matches \"" + pattern +
+                                 "\"; allowed: a part of a key (damping) or a glob "
+                                 "(load.*, *.friction)");
+            out << keys_markdown(pattern);
             return exit_ok;
         }
         if (command.help) {

@@ -1,4 +1,4 @@
-// The command line: `hmps run|render|record|snapshot SCENE [options]`, `hmps keys`,
+// The command line: `hmps run|render|record|snapshot SCENE [options]`, `hmps keys [PATTERN]`,
 // `hmps --help`, `hmps COMMAND --help`.
 #pragma once
 
@@ -30,6 +30,8 @@ struct CommandOptions {
     std::optional<std::string> frames;  // render: --frames DIR
     std::optional<std::string> output;  // record: the movie; snapshot: the image (-o FILE)
     std::optional<double> time;         // snapshot: s, >= 0
+    std::optional<std::string> replay;  // run: --replay FILE, a changes.jsonl
+    std::string key_pattern;            // keys: PATTERN, empty for every key
 };
 
 enum class CommandKind { help, keys, run, render, record, snapshot };

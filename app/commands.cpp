@@ -1,5 +1,6 @@
 #include "commands.hpp"
 
+#include "changes_log.hpp"
 #include "errors.hpp"
 #include "movie_encoder.hpp"
 #include "number_format.hpp"
@@ -193,9 +194,16 @@ int execute_run(const CommandOptions& options, const Console& console) {
     set_threads(options);
     {
         const Scene scene = load_scene(options.scene, options.overrides);
-        if (scene.static_solve) return execute_static(options, console, scene);
+        if (scene.static_solve) {
+            if (options.replay)
+                throw InputError("--replay: " + scene.file +
+                                 " is a static solve (scene.static = true), which has no "
+                                 "steps to change; allowed: --replay for scenes run in time");
+            return execute_static(options, console, scene);
+        }
     }
     Session session(options.scene, options.overrides, options.until);
+    if (options.replay) session.replay(read_changes(*options.replay), *options.replay);
     const fs::path directory = run_output_directory(options, session);
     const std::unique_ptr<VtkSeries> vtk = vtk_series(options, session);
     const double end_time = session.end_time();

@@ -181,4 +181,21 @@ std::vector<std::string> apply_overrides(toml::table& scene,
     return applied;
 }
 
+KeyReference key_reference(const std::string& key) {
+    const std::string name = trimmed(key);
+    const std::vector<PathSegment> segments = parse_path(name);
+    check_key(name, segments);
+    KeyReference reference;
+    reference.canonical = join(segments, 0, true);
+    if (const KeyTable* entries = array_key_table(segments[0].name)) {
+        reference.table = entries;
+        reference.index = segments[0].index;
+        reference.path = join(segments, 1, false);
+    } else {
+        reference.table = &scene_key_table();
+        reference.path = join(segments, 0, false);
+    }
+    return reference;
+}
+
 } // namespace hmps

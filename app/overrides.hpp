@@ -4,6 +4,7 @@
 
 #include <toml++/toml.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,5 +17,19 @@ namespace hmps {
 // (constraint[0].type), and index == length appends an entry. Throws InputError.
 std::vector<std::string> apply_overrides(toml::table& scene,
                                          const std::vector<std::string>& overrides);
+
+struct KeyTable;
+
+// The registry key an override names: "load[0].acceleration" is the load table's
+// "acceleration" of entry 0; canonical is the key as apply_overrides() reports it.
+struct KeyReference {
+    const KeyTable* table = nullptr;
+    std::string path;
+    std::optional<std::size_t> index; // the entry of an array of tables
+    std::string canonical;
+};
+
+// Throws InputError, as apply_overrides(), for a malformed or unknown key.
+KeyReference key_reference(const std::string& key);
 
 } // namespace hmps

@@ -1,6 +1,9 @@
 #include "parameters.hpp"
 
 #include "number_format.hpp"
+#include "scene.hpp"
+
+#include <fnmatch.h>
 
 #include <algorithm>
 #include <stdexcept>
@@ -25,8 +28,8 @@ constexpr Limit at_most(double value) {
 constexpr std::string_view geometry_choices[] = {"rectangle", "cylinder", "sphere_cap",
                                                  "hemisphere", "mesh"};
 constexpr std::string_view rotation_choices[] = {"small", "finite"};
-constexpr std::string_view initial_choices[] = {"rest",   "cantilever_mode", "uniform",
-                                                "spin",   "random",          "checkerboard"};
+constexpr std::string_view initial_choices[] = {"rest", "cantilever_mode", "uniform",
+                                                "spin", "random",          "checkerboard"};
 constexpr std::string_view support_choices[] = {"clamp",    "pin",       "free",
                                                 "symmetry", "diaphragm", "prescribed"};
 constexpr std::string_view hold_choices[] = {"pin", "clamp"};
@@ -52,20 +55,25 @@ const KeySpec scene_keys[] = {
      .presence = Presence::derived,
      .default_value = "file stem",
      .rule = "non-empty, no `/`",
-     .description = "Name of the run; the default output directory is `out/<name>`."},
+     .description =
+         "Name of the run; the default output directory is `out/<name>`. Restart: it names "
+         "the output folder."},
     {.path = "scene.duration",
      .unit = "s",
      .presence = Presence::defaulted,
      .default_value = "10.0",
      .min = above(0),
      .rule = "not with scene.static = true",
-     .description = "Simulated time (`--until` replaces it for one run)."},
+     .description = "Simulated time (`--until` replaces it for one run). Live: the run ends at the "
+                    "new time (an automatic output.interval follows it).",
+     .effect = Effect::live},
     {.path = "scene.static",
      .kind = ValueKind::boolean,
      .presence = Presence::defaulted,
      .default_value = "false",
      .description = "`true`: `hmps run` solves for static equilibrium (the loads at the end "
-                    "of their ramps) instead of running in time; see static.method."},
+                    "of their ramps) instead of running in time; see static.method.",
+     .bind = {.flag = [](Scene& s) { return &s.static_solve; }}},
     {.path = "static.method",
      .kind = ValueKind::choice,
      .presence = Presence::defaulted,
@@ -85,7 +93,8 @@ const KeySpec scene_keys[] = {
      .max = below(1),
      .rule = "only with scene.static = true",
      .description = "Converged when the out-of-balance force is below this fraction of the "
-                    "applied load (of the internal force without loads)."},
+                    "applied load (of the internal force without loads).",
+     .bind = {.numbers = [](Scene& s) { return &s.static_tolerance; }}},
     {.path = "static.max_iterations",
      .kind = ValueKind::integer,
      .unit = "steps",
@@ -94,7 +103,8 @@ const KeySpec scene_keys[] = {
      .min = at_least(1),
      .rule = "only with scene.static = true",
      .description = "Newton iterations, or relaxation steps, before the solve counts as not "
-                    "converged (exit 3); a solve whose residual stops falling stops earlier."},
+                    "converged (exit 3); a solve whose residual stops falling stops earlier.",
+     .bind = {.long_value = [](Scene& s) { return &s.static_max_iterations; }}},
     {.path = "static.load_steps",
      .kind = ValueKind::integer,
      .unit = "-",
@@ -104,7 +114,8 @@ const KeySpec scene_keys[] = {
      .rule = "only with scene.static = true",
      .description = "The loads are applied in this many equal increments, each relaxed to the "
                     "tolerance before the next: large deflections (finite rotations) follow "
-                    "the equilibrium path instead of jumping to the full load."},
+                    "the equilibrium path instead of jumping to the full load.",
+     .bind = {.int_value = [](Scene& s) { return &s.static_load_steps; }}},
     {.path = "static.linear",
      .kind = ValueKind::boolean,
      .presence = Presence::defaulted,
@@ -112,7 +123,8 @@ const KeySpec scene_keys[] = {
      .rule = "only with scene.static = true",
      .description = "`true`: the linear (small-displacement) response, which linear shell "
                     "references quote: one solve of K0 u = f with the tangent at the reference. "
-                    "`false`: the geometrically nonlinear equilibrium under the full loads."},
+                    "`false`: the geometrically nonlinear equilibrium under the full loads.",
+     .bind = {.flag = [](Scene& s) { return &s.static_linear; }}},
     {.path = "shell.geometry",
      .kind = ValueKind::choice,
      .presence = Presence::defaulted,
@@ -193,13 +205,18 @@ const KeySpec scene_keys[] = {
      .description = "Requested master spacing; rounded to the nearest spacing that divides "
                     "each side (the summary reports the actual one). A mesh's spacing is its "
                     "shortest edge."},
-    {.path = "shell.thickness", .unit = "m", .min = above(0), .description = "Shell thickness h."},
+    {.path = "shell.thickness",
+     .unit = "m",
+     .min = above(0),
+     .description = "Shell thickness h.",
+     .bind = {.numbers = [](Scene& s) { return &s.thickness; }}},
     {.path = "shell.translate",
      .kind = ValueKind::vec3,
      .unit = "m",
      .presence = Presence::defaulted,
      .default_value = "[0.0, 0.0, 0.0]",
-     .description = "Rigid placement after building: X -> R X + translate."},
+     .description = "Rigid placement after building: X -> R X + translate.",
+     .bind = {.numbers = [](Scene& s) { return s.shell.translate; }}},
     {.path = "shell.rotate_axis",
      .kind = ValueKind::vec3,
      .unit = "-",
@@ -237,16 +254,25 @@ const KeySpec scene_keys[] = {
      .description = "Requested master spacing; rounded per axis to the nearest spacing that "
                     "divides that side (the summary reports the smallest actual one). The cost "
                     "grows as spacing^-4 (masters ~ spacing^-3, steps ~ 1/spacing)."},
-    {.path = "material.young", .unit = "Pa", .min = above(0), .description = "Young's modulus E."},
+    {.path = "material.young",
+     .unit = "Pa",
+     .min = above(0),
+     .description = "Young's modulus E.",
+     .effect = Effect::rebuild_keep_state,
+     .bind = {.numbers = [](Scene& s) { return &s.material.young; }}},
     {.path = "material.poisson",
      .unit = "-",
      .min = above(-1),
      .max = below(0.5),
-     .description = "Poisson's ratio nu."},
+     .description = "Poisson's ratio nu.",
+     .effect = Effect::rebuild_keep_state,
+     .bind = {.numbers = [](Scene& s) { return &s.material.poisson; }}},
     {.path = "material.density",
      .unit = "kg/m^3",
      .min = above(0),
-     .description = "Mass density rho."},
+     .description = "Mass density rho.",
+     .effect = Effect::rebuild_keep_state,
+     .bind = {.numbers = [](Scene& s) { return &s.material.density; }}},
     {.path = "model.rotations",
      .kind = ValueKind::choice,
      .presence = Presence::defaulted,
@@ -262,14 +288,18 @@ const KeySpec scene_keys[] = {
      .min = above(0),
      .max = at_most(0.9),
      .description = "Largest |theta| the small-rotation model accepts; passing it stops the run "
-                    "as a numerical failure."},
+                    "as a numerical failure. Live: it is only the health check's bound.",
+     .effect = Effect::live,
+     .bind = {.numbers = [](Scene& s) { return &s.theta_max; }}},
     {.path = "model.rotary_inertia_scaling",
      .kind = ValueKind::automatic_boolean,
      .presence = Presence::defaulted,
      .default_value = "\"auto\"",
      .description = "Rotary inertia rho A max(h^3/12, h dx^2/12) instead of rho A h^3/12, so "
                     "rotation no longer limits the time step of thin shells; `\"auto\"` "
-                    "turns it on when h < dx (the actual spacing). The summary says which."},
+                    "turns it on when h < dx (the actual spacing). The summary says which.",
+     .effect = Effect::rebuild_keep_state,
+     .bind = {.automatic = [](Scene& s) { return &s.rotary_inertia_scaling; }}},
     {.path = "model.director_hourglass",
      .kind = ValueKind::automatic_boolean,
      .presence = Presence::defaulted,
@@ -280,7 +310,9 @@ const KeySpec scene_keys[] = {
                     "at points needs it (scenes/cloth_hang.toml); it is off by default because "
                     "curvature that varies on the grid scale pays for it too (Sze's strip at "
                     "h/dx = 0.2: tip -1.8 % instead of -0.6 %). `\"auto\"` turns it on when "
-                    "h < dx (the actual spacing). The summary says when it is on."},
+                    "h < dx (the actual spacing). The summary says when it is on.",
+     .effect = Effect::rebuild_keep_state,
+     .bind = {.automatic = [](Scene& s) { return &s.director_hourglass; }}},
     {.path = "time.safety",
      .unit = "-",
      .presence = Presence::defaulted,
@@ -288,7 +320,10 @@ const KeySpec scene_keys[] = {
      .min = above(0),
      .max = at_most(2),
      .description = "Time step as a fraction of the stable step estimate; above 1 the "
-                    "scheme is unstable (allowed up to 2 to see the health checks catch it)."},
+                    "scheme is unstable (allowed up to 2 to see the health checks catch it). Live: "
+                    "the step changes from the next step on; time and the sample schedule follow.",
+     .effect = Effect::live,
+     .bind = {.numbers = [](Scene& s) { return &s.safety; }}},
     {.path = "checks.energy_growth",
      .unit = "-",
      .presence = Presence::defaulted,
@@ -298,7 +333,9 @@ const KeySpec scene_keys[] = {
      .description = "Drift of the energy balance (kinetic + strain + contact - external work "
                     "+ dissipated), as a fraction of the largest of the initial total energy "
                     "and the external and dissipated work so far, that counts as numerical "
-                    "failure."},
+                    "failure.",
+     .effect = Effect::live,
+     .bind = {.numbers = [](Scene& s) { return &s.energy_growth; }}},
     {.path = "checks.interval",
      .kind = ValueKind::integer,
      .unit = "steps",
@@ -306,74 +343,106 @@ const KeySpec scene_keys[] = {
      .default_value = "10",
      .min = at_least(1),
      .description = "Steps between health checks (non-finite values, rotation bound, energy "
-                    "drift); every output sample is checked too."},
+                    "drift); every output sample is checked too.",
+     .effect = Effect::live,
+     .bind = {.int_value = [](Scene& s) { return &s.check_interval; }}},
     {.path = "damping.mass",
      .unit = "1/s",
      .presence = Presence::defaulted,
      .default_value = "0.0",
      .min = at_least(0),
      .description = "Mass-proportional damping (air drag): dv/dt = -mass v, likewise for the "
-                    "director rates."},
+                    "director rates.",
+     .effect = Effect::live,
+     .bind = {.numbers = [](Scene& s) { return &s.damping.mass; }}},
     {.path = "damping.strain_rate",
      .unit = "s",
      .presence = Presence::defaulted,
      .default_value = "0.0",
      .min = at_least(0),
      .description = "Kelvin-Voigt retardation time: viscous resultants strain_rate x the "
-                    "elastic ones of the strain rates (rigid motion is undamped)."},
+                    "elastic ones of the strain rates (rigid motion is undamped). Live: the lower "
+                    "stable step is recomputed at once.",
+     .effect = Effect::live,
+     .bind = {.numbers = [](Scene& s) { return &s.damping.strain_rate; }}},
     {.path = "damping.start",
      .unit = "s",
      .presence = Presence::defaulted,
      .default_value = "0.0",
      .min = at_least(0),
      .description = "Time both damping terms switch on; before it the run is undamped (e.g. a "
-                    "sudden load rings freely first)."},
+                    "sudden load rings freely first).",
+     .effect = Effect::live,
+     .bind = {.numbers = [](Scene& s) { return &s.damping.start; }}},
     {.path = "contact.stiffness",
      .unit = "N/m^3",
      .presence = Presence::derived,
      .default_value = "automatic (engine)",
      .min = above(0),
      .rule = "only with an [[obstacle]] or self_contact.enabled",
-     .description = "Penalty: normal force per reference area and metre of penetration."},
+     .description = "Penalty: normal force per reference area and metre of penetration. Live: the "
+                    "stable step is recomputed and the change of contact energy at the current "
+                    "positions is booked as external work.",
+     .effect = Effect::live,
+     .bind = {.numbers = [](Scene& s) { return &s.contact.stiffness; }}},
     {.path = "contact.friction",
      .unit = "-",
      .presence = Presence::defaulted,
      .default_value = "0.0",
      .min = at_least(0),
      .rule = "only with an [[obstacle]] or self_contact.enabled",
-     .description = "Coulomb friction coefficient."},
+     .description = "Coulomb friction coefficient.",
+     .effect = Effect::live,
+     .bind = {.numbers = [](Scene& s) { return &s.contact.friction; }}},
     {.path = "contact.distance",
      .unit = "m",
      .presence = Presence::derived,
      .default_value = "h/2",
      .min = above(0),
      .rule = "only with an [[obstacle]] or self_contact.enabled",
-     .description = "Skin between the mid-surface and an obstacle."},
+     .description =
+         "Skin between the mid-surface and an obstacle. Live: the stable step is recomputed and "
+         "the change of contact energy at the current positions is booked as external work.",
+     .effect = Effect::live,
+     .bind = {.numbers = [](Scene& s) { return &s.contact.distance; }}},
     {.path = "self_contact.enabled",
      .kind = ValueKind::boolean,
      .presence = Presence::defaulted,
      .default_value = "false",
-     .description = "Masters closer than `distance` that are not stencil neighbours repel."},
+     .description = "Masters closer than `distance` that are not stencil neighbours repel. "
+                    "Rebuild: it sizes the contact buffers and lowers the stable step.",
+     .effect = Effect::rebuild_keep_state,
+     .bind = {.flag = [](Scene& s) { return &s.self_contact.enabled; }}},
     {.path = "self_contact.distance",
      .unit = "m",
      .presence = Presence::defaulted,
      .default_value = "0.0",
      .min = at_least(0),
      .rule = "only with self_contact.enabled = true",
-     .description = "Self-contact distance; 0 = automatic from h and the spacing."},
+     .description = "Self-contact distance; 0 = automatic from h and the spacing. Live: the stable "
+                    "step is recomputed and the change of contact energy at the current positions "
+                    "is booked as external work.",
+     .effect = Effect::live,
+     .bind = {.numbers = [](Scene& s) { return &s.self_contact.distance; }}},
     {.path = "self_contact.stiffness",
      .unit = "N/m^3",
      .presence = Presence::defaulted,
      .default_value = "0.0",
      .min = at_least(0),
      .rule = "only with self_contact.enabled = true",
-     .description = "Self-contact penalty per reference area; 0 = `contact.stiffness`."},
+     .description = "Self-contact penalty per reference area; 0 = `contact.stiffness`. Live: the "
+                    "stable step is recomputed and the change of contact energy at the current "
+                    "positions is booked as external work.",
+     .effect = Effect::live,
+     .bind = {.numbers = [](Scene& s) { return &s.self_contact.stiffness; }}},
     {.path = "output.interval",
      .unit = "s",
      .presence = Presence::defaulted,
      .default_value = "0.0",
      .min = at_least(0),
-     .description = "Time between timeseries samples; 0 = automatic: end time / 500."},
+     .description = "Time between timeseries samples; 0 = automatic: end time / 500.",
+     .effect = Effect::live,
+     .bind = {.numbers = [](Scene& s) { return &s.output_interval; }}},
     {.path = "initial.type",
      .kind = ValueKind::choice,
      .presence = Presence::defaulted,
@@ -456,7 +525,9 @@ const KeySpec scene_keys[] = {
      .min = at_least(16),
      .max = at_most(8192),
      .description = "Frame width (`--size WxH` replaces width and height for one run; an `.mp4` "
-                    "needs an even width and height)."},
+                    "needs an even width and height).",
+     .effect = Effect::display,
+     .bind = {.int_value = [](Scene& s) { return &s.render.width; }}},
     {.path = "render.height",
      .kind = ValueKind::integer,
      .unit = "px",
@@ -464,21 +535,27 @@ const KeySpec scene_keys[] = {
      .default_value = "720",
      .min = at_least(16),
      .max = at_most(8192),
-     .description = "Frame height."},
+     .description = "Frame height.",
+     .effect = Effect::display,
+     .bind = {.int_value = [](Scene& s) { return &s.render.height; }}},
     {.path = "render.fps",
      .unit = "1/s",
      .presence = Presence::defaulted,
      .default_value = "30.0",
      .min = above(0),
      .max = at_most(1000),
-     .description = "Frames per second of movie time (`--fps`)."},
+     .description = "Frames per second of movie time (`--fps`).",
+     .effect = Effect::display,
+     .bind = {.numbers = [](Scene& s) { return &s.render.fps; }}},
     {.path = "render.time_scale",
      .unit = "-",
      .presence = Presence::defaulted,
      .default_value = "1.0",
      .min = above(0),
      .description = "Simulated seconds per second of movie time (`--time-scale`): frames are "
-                    "taken every time_scale / fps simulated seconds, from t = 0 to the end time."},
+                    "taken every time_scale / fps simulated seconds, from t = 0 to the end time.",
+     .effect = Effect::display,
+     .bind = {.numbers = [](Scene& s) { return &s.render.time_scale; }}},
     {.path = "render.background",
      .kind = ValueKind::vec3,
      .unit = "-",
@@ -486,48 +563,65 @@ const KeySpec scene_keys[] = {
      .default_value = "[1.0, 1.0, 1.0]",
      .min = at_least(0),
      .max = at_most(1),
-     .description = "Background colour `[r, g, b]`."},
+     .description = "Background colour `[r, g, b]`.",
+     .effect = Effect::display},
     {.path = "render.surface",
      .kind = ValueKind::boolean,
      .presence = Presence::defaulted,
      .default_value = "true",
-     .description = "Draw the shaded mid-surface."},
+     .description = "Draw the shaded mid-surface.",
+     .effect = Effect::display,
+     .bind = {.flag = [](Scene& s) { return &s.render.draw.surface; }}},
     {.path = "render.masters",
      .kind = ValueKind::boolean,
      .presence = Presence::defaulted,
      .default_value = "false",
-     .description = "Draw the masters as spheres."},
+     .description = "Draw the masters as spheres.",
+     .effect = Effect::display,
+     .bind = {.flag = [](Scene& s) { return &s.render.draw.masters; }}},
     {.path = "render.slaves",
      .kind = ValueKind::boolean,
      .presence = Presence::defaulted,
      .default_value = "false",
-     .description = "Draw the slaves (bond midpoints) as points (shells only)."},
+     .description = "Draw the slaves (bond midpoints) as points (shells only).",
+     .effect = Effect::display,
+     .bind = {.flag = [](Scene& s) { return &s.render.draw.slaves; }}},
     {.path = "render.directors",
      .kind = ValueKind::boolean,
      .presence = Presence::defaulted,
      .default_value = "true",
-     .description = "Draw each master's director as a line (a [solid] block has none)."},
+     .description = "Draw each master's director as a line (a [solid] block has none).",
+     .effect = Effect::display,
+     .bind = {.flag = [](Scene& s) { return &s.render.draw.directors; }}},
     {.path = "render.ground",
      .kind = ValueKind::boolean,
      .presence = Presence::defaulted,
      .default_value = "true",
-     .description = "Draw a ground grid below the shell."},
+     .description = "Draw a ground grid below the shell.",
+     .effect = Effect::display,
+     .bind = {.flag = [](Scene& s) { return &s.render.draw.ground; }}},
     {.path = "render.markers",
      .kind = ValueKind::boolean,
      .presence = Presence::defaulted,
      .default_value = "true",
-     .description = "Mark clamped and pinned masters and the probes."},
+     .description = "Mark clamped and pinned masters and the probes.",
+     .effect = Effect::display,
+     .bind = {.flag = [](Scene& s) { return &s.render.draw.markers; }}},
     {.path = "render.colour_bar",
      .kind = ValueKind::boolean,
      .presence = Presence::defaulted,
      .default_value = "true",
-     .description = "Draw the colour bar of `render.field` (none without a field)."},
+     .description = "Draw the colour bar of `render.field` (none without a field).",
+     .effect = Effect::display,
+     .bind = {.flag = [](Scene& s) { return &s.render.draw.colour_bar; }}},
     {.path = "render.overlay",
      .kind = ValueKind::boolean,
      .presence = Presence::defaulted,
      .default_value = "true",
      .description = "Draw the text panel: scene, time, step, energies, energy error and a plot "
-                    "of the first probe."},
+                    "of the first probe.",
+     .effect = Effect::display,
+     .bind = {.flag = [](Scene& s) { return &s.render.draw.overlay; }}},
     {.path = "render.field",
      .kind = ValueKind::choice,
      .presence = Presence::defaulted,
@@ -536,26 +630,32 @@ const KeySpec scene_keys[] = {
      .description = "Per-master quantity that colours the surface (`none`: plain colour): "
                     "|r - X| (m), r_z - X_z (m), membrane or bending energy per reference area "
                     "(J/m^2), von Mises stress of N/h (Pa), angle between d and D (rad). A [solid] "
-                    "block takes `none`, `displacement` or `vertical_displacement`."},
+                    "block takes `none`, `displacement` or `vertical_displacement`.",
+     .effect = Effect::display},
     {.path = "render.range",
      .kind = ValueKind::range,
      .presence = Presence::defaulted,
      .default_value = "\"auto\"",
      .description = "Colour-map range in the field's unit: `\"auto\"` follows each frame's "
-                    "extremes, `[min, max]` is fixed (a movie then does not flicker)."},
+                    "extremes, `[min, max]` is fixed (a movie then does not flicker).",
+     .effect = Effect::display},
     {.path = "render.director_length",
      .unit = "m",
      .presence = Presence::defaulted,
      .default_value = "0.0",
      .min = at_least(0),
-     .description = "Drawn length of the directors; 0 = half the spacing."},
+     .description = "Drawn length of the directors; 0 = half the spacing.",
+     .effect = Effect::display,
+     .bind = {.numbers = [](Scene& s) { return &s.render.draw.director_length; }}},
     {.path = "render.displacement_scale",
      .unit = "-",
      .presence = Presence::defaulted,
      .default_value = "1.0",
      .min = above(0),
      .description = "Drawn displacements and director rotations are this many times the real "
-                    "ones (display only; colours, outputs and the physics stay true)."},
+                    "ones (display only; colours, outputs and the physics stay true).",
+     .effect = Effect::display,
+     .bind = {.numbers = [](Scene& s) { return &s.render.draw.displacement_scale; }}},
     {.path = "render.samples",
      .kind = ValueKind::integer,
      .unit = "-",
@@ -566,7 +666,9 @@ const KeySpec scene_keys[] = {
      .description = "Multisampling per pixel (1 = off), up to the GL context's maximum (4 with "
                     "Mesa's llvmpipe). In software it about doubles the drawing time (1280x720: "
                     "13 ms a frame at 1, 24 ms at 4), so 1 keeps movies well faster than real "
-                    "time; 4 suits stills."},
+                    "time; 4 suits stills.",
+     .effect = Effect::display,
+     .bind = {.int_value = [](Scene& s) { return &s.render.draw.samples; }}},
     {.path = "render.png_compression",
      .kind = ValueKind::integer,
      .unit = "-",
@@ -576,32 +678,41 @@ const KeySpec scene_keys[] = {
      .max = at_most(9),
      .description = "Deflate level of PNG frames and snapshots. With stb's encoder levels 0 to 5 "
                     "make the same file; 9 is about 20 % slower for a 4 % smaller one (1280x720 "
-                    "frame: 24 ms, 306 kB at 1; 29 ms, 293 kB at 9)."},
+                    "frame: 24 ms, 306 kB at 1; 29 ms, 293 kB at 9).",
+     .effect = Effect::display,
+     .bind = {.int_value = [](Scene& s) { return &s.render.png_compression; }}},
     {.path = "camera.azimuth",
      .unit = "deg",
      .presence = Presence::defaulted,
      .default_value = "-60.0",
      .description = "Orbit camera: direction from the target to the eye, measured from +x about "
-                    "+z."},
+                    "+z.",
+     .effect = Effect::display,
+     .bind = {.numbers = [](Scene& s) { return &s.render.camera.azimuth; }}},
     {.path = "camera.elevation",
      .unit = "deg",
      .presence = Presence::defaulted,
      .default_value = "30.0",
      .min = at_least(-90),
      .max = at_most(90),
-     .description = "Orbit camera: angle of the eye above the x-y plane."},
+     .description = "Orbit camera: angle of the eye above the x-y plane.",
+     .effect = Effect::display,
+     .bind = {.numbers = [](Scene& s) { return &s.render.camera.elevation; }}},
     {.path = "camera.distance",
      .unit = "m",
      .presence = Presence::defaulted,
      .default_value = "0.0",
      .min = at_least(0),
-     .description = "Orbit camera: distance from the target; 0 = fit the shell in view."},
+     .description = "Orbit camera: distance from the target; 0 = fit the shell in view.",
+     .effect = Effect::display,
+     .bind = {.numbers = [](Scene& s) { return &s.render.camera.distance; }}},
     {.path = "camera.target",
      .kind = ValueKind::vec3,
      .unit = "m",
      .presence = Presence::derived,
      .default_value = "centre of the reference bounding box",
-     .description = "Point the camera looks at."},
+     .description = "Point the camera looks at.",
+     .effect = Effect::display},
     {.path = "camera.position",
      .kind = ValueKind::vec3,
      .unit = "m",
@@ -609,28 +720,33 @@ const KeySpec scene_keys[] = {
      .default_value = "from the orbit",
      .rule = "not at the target",
      .description = "Eye position; when given, the camera looks from it at the target with "
-                    "`camera.up` and the orbit keys are not used."},
+                    "`camera.up` and the orbit keys are not used.",
+     .effect = Effect::display},
     {.path = "camera.up",
      .kind = ValueKind::vec3,
      .unit = "-",
      .presence = Presence::defaulted,
      .default_value = "[0.0, 0.0, 1.0]",
      .rule = "only with `camera.position`; not parallel to the view direction",
-     .description = "Up direction of the look-at camera."},
+     .description = "Up direction of the look-at camera.",
+     .effect = Effect::display},
     {.path = "camera.fov",
      .unit = "deg",
      .presence = Presence::defaulted,
      .default_value = "35.0",
      .min = at_least(1),
      .max = at_most(170),
-     .description = "Vertical field of view of the perspective projection."},
+     .description = "Vertical field of view of the perspective projection.",
+     .effect = Effect::display,
+     .bind = {.numbers = [](Scene& s) { return &s.render.camera.field_of_view; }}},
     {.path = "camera.projection",
      .kind = ValueKind::choice,
      .presence = Presence::defaulted,
      .default_value = "\"perspective\"",
      .choices = projection_choices,
      .description = "`perspective`, or `orthographic`: parallel projection, no "
-                    "foreshortening."},
+                    "foreshortening.",
+     .effect = Effect::display},
 };
 
 // The selection of masters, shared by [[constraint]] and the concentrated [[load]] types.
@@ -777,32 +893,38 @@ const KeySpec load_keys[] = {
      .kind = ValueKind::vec3,
      .unit = "m/s^2",
      .only_for = "gravity",
-     .description = "Acceleration of gravity on every master's mass."},
+     .description = "Acceleration of gravity on every master's mass.",
+     .effect = Effect::live},
     {.path = "traction",
      .kind = ValueKind::vec3,
      .unit = "N/m^2",
      .only_for = "surface",
-     .description = "Force per reference area, fixed direction."},
+     .description = "Force per reference area, fixed direction.",
+     .effect = Effect::live},
     {.path = "pressure",
      .unit = "Pa",
      .only_for = "pressure",
-     .description = "Pressure along the current normal (positive pushes along +director)."},
+     .description = "Pressure along the current normal (positive pushes along +director).",
+     .effect = Effect::live},
     {.path = "force",
      .kind = ValueKind::vec3,
      .unit = "N",
      .only_for = "point",
-     .description = "Total force, shared equally by the selected masters."},
+     .description = "Total force, shared equally by the selected masters.",
+     .effect = Effect::live},
     {.path = "force",
      .kind = ValueKind::vec3,
      .unit = "N/m",
      .only_for = "line",
-     .description = "Force per reference length along the selected masters (at least 2)."},
+     .description = "Force per reference length along the selected masters (at least 2).",
+     .effect = Effect::live},
     {.path = "moment",
      .kind = ValueKind::vec3,
      .unit = "N m",
      .only_for = "moment",
      .description = "Total moment, fixed in space, shared by the selected masters in proportion to "
-                    "their tributary areas (uniform per length along an edge)."},
+                    "their tributary areas (uniform per length along an edge).",
+     .effect = Effect::live},
     only_for(edge_key, concentrated),
     only_for(box_key, concentrated),
     only_for(box_min_key, concentrated),
@@ -816,26 +938,30 @@ const KeySpec load_keys[] = {
      .presence = Presence::defaulted,
      .default_value = "{start = 0, duration = 0}",
      .description = "The load factor: 0 before `start`, rising linearly to 1 over `duration` "
-                    "(0 = a sudden load), 0 again from `end` on."},
+                    "(0 = a sudden load), 0 again from `end` on.",
+     .effect = Effect::live},
     {.path = "ramp.start",
      .unit = "s",
      .presence = Presence::defaulted,
      .default_value = "0.0",
      .min = at_least(0),
-     .description = "Time the ramp begins."},
+     .description = "Time the ramp begins.",
+     .effect = Effect::live},
     {.path = "ramp.duration",
      .unit = "s",
      .presence = Presence::defaulted,
      .default_value = "0.0",
      .min = at_least(0),
-     .description = "Time the ramp takes to reach 1."},
+     .description = "Time the ramp takes to reach 1.",
+     .effect = Effect::live},
     {.path = "ramp.end",
      .unit = "s",
      .presence = Presence::derived,
      .default_value = "never",
      .rule = "> ramp.start + ramp.duration",
      .description = "Time the load is switched off (factor 0 from then on): with duration 0 a "
-                    "rectangular pulse of impulse force x (end - start)."},
+                    "rectangular pulse of impulse force x (end - start).",
+     .effect = Effect::live},
 };
 
 const KeySpec obstacle_keys[] = {
@@ -1139,24 +1265,136 @@ std::string allowed_values(const KeySpec& spec) {
     return text;
 }
 
-std::string keys_markdown() {
+std::string bound_value_text(const KeySpec& spec, const Scene& scene) {
+    // The accessors take a Scene& so the reader can fill the field; here it is only read.
+    Scene& fields = const_cast<Scene&>(scene);
+    const Binding& bind = spec.bind;
+    const auto number = [](double value) {
+        std::string text = format_number(value, "%.17g");
+        // A TOML float, so the value reads back as the same kind.
+        if (text.find_first_of(".eni") == std::string::npos) text += ".0";
+        return text;
+    };
+    if (bind.numbers) {
+        const std::size_t count = spec.kind == ValueKind::vec2   ? 2
+                                  : spec.kind == ValueKind::vec3 ? 3
+                                                                 : 1;
+        const double* values = bind.numbers(fields);
+        if (count == 1) return number(values[0]);
+        std::string text = "[";
+        for (std::size_t i = 0; i < count; ++i)
+            text += (i == 0 ? "" : ", ") + number(values[i]);
+        return text + "]";
+    }
+    if (bind.int_value) return std::to_string(*bind.int_value(fields));
+    if (bind.long_value) return std::to_string(*bind.long_value(fields));
+    if (bind.flag) return *bind.flag(fields) ? "true" : "false";
+    if (bind.automatic) {
+        const std::optional<bool> value = *bind.automatic(fields);
+        return !value ? "\"auto\"" : *value ? "true" : "false";
+    }
+    throw std::logic_error("scene key " + std::string(spec.path) + " is not bound");
+}
+
+std::string_view effect_name(Effect effect) {
+    switch (effect) {
+    case Effect::display:
+        return "display";
+    case Effect::live:
+        return "live";
+    case Effect::rebuild_keep_state:
+        return "rebuild-keep-state";
+    case Effect::restart:
+        return "restart";
+    }
+    return "";
+}
+
+namespace {
+
+// "load.acceleration" for an entry key, the path itself for a scene key.
+std::string full_path(const KeyTable& table, const KeySpec& spec) {
+    return table.array.empty() ? std::string(spec.path)
+                               : std::string(table.array) + "." + std::string(spec.path);
+}
+
+bool matches(std::string_view pattern, const std::string& path) {
+    if (pattern.empty()) return true;
+    const std::string text(pattern);
+    if (text.find_first_of("*?[") != std::string::npos)
+        return fnmatch(text.c_str(), path.c_str(), 0) == 0;
+    return path.find(text) != std::string::npos;
+}
+
+const KeyTable* const all_tables[] = {&scene_table, &constraint_table, &load_table, &obstacle_table,
+                                      &probe_table};
+
+} // namespace
+
+bool any_key_matches(std::string_view pattern) {
+    for (const KeyTable* table : all_tables)
+        for (const KeySpec& spec : table->keys)
+            if (matches(pattern, full_path(*table, spec))) return true;
+    return false;
+}
+
+std::string keys_markdown(std::string_view pattern) {
     std::string text;
-    for (const KeyTable* table :
-         {&scene_table, &constraint_table, &load_table, &obstacle_table, &probe_table}) {
-        if (!text.empty()) text += "\n";
-        text += std::string(table->heading) + "\n\n";
-        text += "| Key | Type | Unit | Default | Allowed | Description |\n";
-        text += "|---|---|---|---|---|---|\n";
+    for (const KeyTable* table : all_tables) {
+        std::string rows;
         for (const KeySpec& spec : table->keys) {
+            if (!matches(pattern, full_path(*table, spec))) continue;
             std::string description(spec.description);
             if (!spec.only_for.empty()) description = variants_text(spec) + ": " + description;
-            text += "| `" + std::string(spec.path) + "` | " + markdown_cell(kind_name(spec.kind)) +
+            rows += "| `" + std::string(spec.path) + "` | " + markdown_cell(kind_name(spec.kind)) +
                     " | " + markdown_cell(spec.unit) + " | " + markdown_cell(default_cell(spec)) +
                     " | " + markdown_cell(allowed_values(spec)) + " | " +
-                    markdown_cell(description) + " |\n";
+                    std::string(effect_name(spec.effect)) + " | " + markdown_cell(description) +
+                    " |\n";
         }
+        if (rows.empty()) continue;
+        if (!text.empty()) text += "\n";
+        text += std::string(table->heading) + "\n\n";
+        text += "| Key | Type | Unit | Default | Allowed | Takes effect | Description |\n";
+        text += "|---|---|---|---|---|---|---|\n";
+        text += rows;
     }
     return text;
+}
+
+std::string keys_by_effect_markdown() {
+    constexpr struct {
+        Effect effect;
+        std::string_view meaning;
+    } effects[] = {
+        {Effect::display, "the next frame; nothing is simulated again"},
+        {Effect::live, "the next step, without a restart: time and step go on, the energy "
+                       "balance stays meaningful (a change that moves the energy at once, "
+                       "such as a contact stiffness, is booked as external work), a changed "
+                       "stable step retimes the run from here"},
+        {Effect::rebuild_keep_state,
+         "the model is rebuilt on the same lattice, positions, velocities, directors, their "
+         "rates, time and step carried over, the stable step recomputed"},
+        {Effect::restart, "the run is rebuilt and starts again at t = 0"},
+    };
+    std::string text;
+    for (const auto& [effect, meaning] : effects) {
+        std::string keys;
+        for (const KeyTable* table : all_tables)
+            for (const KeySpec& spec : table->keys) {
+                if (spec.effect != effect) continue;
+                // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "`" + std::string.
+                std::string name(1, '`');
+                name += full_path(*table, spec);
+                name += '`';
+                if (keys.find(name + ",") != std::string::npos || keys.ends_with(name)) continue;
+                if (!keys.empty()) keys += ", ";
+                keys += name;
+            }
+        text += "- **" + std::string(effect_name(effect)) + "** (" + std::string(meaning) +
+                "): " + keys + ".\n";
+    }
+    return text + "\nIn a [solid] scene every key but the display keys restarts the run.\n";
 }
 
 } // namespace hmps

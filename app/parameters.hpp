@@ -10,6 +10,8 @@
 
 namespace hmps {
 
+struct Scene;
+
 // range: the string "auto" or an array [min, max] with min < max. point: [x, y] or [x, y, z].
 // switch: the string "auto", true or false.
 enum class ValueKind {
@@ -39,6 +41,28 @@ enum class Presence {
     alternative, // may be absent; `rule` states how it pairs with its alternatives
 };
 
+// When a changed value takes effect in a running session (Session::set).
+enum class Effect {
+    display,            // the next frame: nothing is simulated again
+    live,               // the next step, without a restart (app/live_parameters.hpp)
+    rebuild_keep_state, // the model is rebuilt on the same lattice, the state carried over
+    restart,            // the run is rebuilt at t = 0
+};
+
+// The Scene field a single-field key fills, by its kind: number -> 1 double, vec2 -> 2,
+// vec3 -> 3; integer -> an int (saturating) or a long long; boolean -> a bool;
+// automatic_boolean -> an optional<bool> (nullopt: "auto"). The reader fills bound keys in one
+// loop, Session::get reads them back. Keys whose value is converted (degrees, choices) or is
+// read only under a condition on other keys have none and are read by hand.
+struct Binding {
+    double* (*numbers)(Scene&) = nullptr;
+    int* (*int_value)(Scene&) = nullptr;
+    long long* (*long_value)(Scene&) = nullptr;
+    bool* (*flag)(Scene&) = nullptr;
+    std::optional<bool>* (*automatic)(Scene&) = nullptr;
+    bool bound() const { return numbers || int_value || long_value || flag || automatic; }
+};
+
 struct KeySpec {
     std::string_view path; // dotted, relative to its KeyTable: "shell.spacing", "box.min"
     ValueKind kind = ValueKind::number;
@@ -52,6 +76,8 @@ struct KeySpec {
     // table's variant key (`type`, or `geometry` for shell.*); empty: every variant.
     std::string_view only_for = "";
     std::string_view description = "";
+    Effect effect = Effect::restart;
+    Binding bind = {};
 };
 
 struct KeyTable {
@@ -95,7 +121,22 @@ bool within_limits(const KeySpec& spec, double value);
 // What a key accepts, for error messages and the documentation: "0 < x <= 1".
 std::string allowed_values(const KeySpec& spec);
 
-// Every key table as Markdown, as printed by `hmps keys`.
-std::string keys_markdown();
+// Every key table as Markdown, as printed by `hmps keys`. With a pattern, only the keys whose
+// path (an entry key as "load.acceleration") contains it, or matches it as a glob with `*`
+// and `?`; the tables without such a key are left out.
+std::string keys_markdown(std::string_view pattern = {});
+// Whether any key matches the pattern as keys_markdown() filters.
+bool any_key_matches(std::string_view pattern);
+
+// The value of a bound key (spec.bind.bound()) in the scene as TOML text: numbers to 17
+// digits, vectors as [x, y, z], "auto" for an automatic switch.
+std::string bound_value_text(const KeySpec& spec, const Scene& scene);
+
+// "display", "live", "rebuild-keep-state" or "restart".
+std::string_view effect_name(Effect effect);
+
+// The keys of each effect as Markdown lists (scenes/README.md embeds it): what a running
+// session can change without starting again.
+std::string keys_by_effect_markdown();
 
 } // namespace hmps

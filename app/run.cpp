@@ -57,7 +57,7 @@ Run::Run(Model model, State state, std::vector<Probe> probes, const RunSettings&
 }
 
 long long Run::steps_to_reach(double end_time) const {
-    return hmps::steps_to_reach(end_time, settings_.dt);
+    return clock_step_ + hmps::steps_to_reach(end_time - clock_time_, settings_.dt);
 }
 
 void Run::advance_to(double end_time) {
@@ -221,6 +221,19 @@ void Run::fail(const std::string& what) {
     if (last_sample_step_ != state_.step) record_sample();
     throw NumericalFailure("step " + std::to_string(state_.step) +
                            ", t = " + format_number(state_.time) + " s: " + what);
+}
+
+void Run::change(const std::function<void(Model&, State&, RunSettings&)>& edit) {
+    const RunSettings before = settings_;
+    edit(model_, state_, settings_);
+    if (settings_.dt != before.dt) {
+        clock_step_ = state_.step;
+        clock_time_ = state_.time;
+    }
+    schedule_.retime(settings_.output_interval, settings_.dt, state_.time);
+    probe_positions_.resize(
+        3 * probes_.size() *
+        static_cast<std::size_t>(std::min(settings_.check_interval, max_chunk)));
 }
 
 } // namespace hmps

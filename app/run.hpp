@@ -10,6 +10,7 @@
 #include "engine/newton_static.hpp"
 #include "engine/state.hpp"
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,12 @@ class Run {
     // load has no initial energy, but the loads' work sets the scale as soon as they act.
     double energy_error(const Energies& e) const;
 
+    // Between steps, for a parameter change (app/live_parameters.hpp): edit may change the
+    // model (on the same lattice), the state and the settings. A new dt starts a new clock
+    // segment here, from which steps_to_reach() counts; a new output interval takes its next
+    // sample at its first multiple after now.
+    void change(const std::function<void(Model&, State&, RunSettings&)>& edit);
+
     const Model& model() const { return model_; }
     const State& state() const { return state_; }
     const std::vector<Probe>& probes() const { return probes_; }
@@ -95,6 +102,9 @@ class Run {
     SampleSchedule schedule_;
     long long last_sample_step_ = -1;
     bool initial_state_checked_ = false;
+    // The step and time from which the current dt counts (change()).
+    long long clock_step_ = 0;
+    double clock_time_ = 0.0;
 };
 
 } // namespace hmps

@@ -44,6 +44,14 @@ class SampleSchedule {
         return true;
     }
 
+    // From this time on: a new interval takes its next sample at its first multiple after now.
+    void retime(double interval, double dt, double now) {
+        if (interval != interval_)
+            taken_ = static_cast<long long>(std::floor(now / interval + 1e-9)) + 1;
+        interval_ = interval;
+        dt_ = dt;
+    }
+
   private:
     double interval_, dt_;
     long long taken_ = 1;

@@ -265,6 +265,40 @@ class TableReader {
         return bounds;
     }
 
+    // Stores a bound key's value (or its default) in the Scene field it is bound to.
+    void read_bound(const KeySpec& spec, Scene& scene) {
+        const Binding& bind = spec.bind;
+        switch (spec.kind) {
+        case ValueKind::number:
+            *bind.numbers(scene) = number(spec.path);
+            break;
+        case ValueKind::vec2:
+            std::ranges::copy(vector<2>(spec.path), bind.numbers(scene));
+            break;
+        case ValueKind::vec3:
+            std::ranges::copy(vector<3>(spec.path), bind.numbers(scene));
+            break;
+        case ValueKind::integer: {
+            const long long value = integer(spec.path);
+            if (bind.long_value)
+                *bind.long_value(scene) = value;
+            else // the limits keep it from below; a huge count means "as many as fit"
+                *bind.int_value(scene) =
+                    static_cast<int>(std::min<long long>(value, std::numeric_limits<int>::max()));
+            break;
+        }
+        case ValueKind::boolean:
+            *bind.flag(scene) = boolean(spec.path);
+            break;
+        case ValueKind::automatic_boolean:
+            *bind.automatic(scene) = automatic_boolean(spec.path);
+            break;
+        default:
+            throw std::logic_error("scene key " + std::string(spec.path) +
+                                   " is bound but its kind is read by hand");
+        }
+    }
+
   private:
     // For keys read as always present: the key's node or its registry default.
     const toml::node& value_node(const KeySpec& spec, std::string_view variant = {}) {
@@ -535,14 +569,13 @@ class SceneReader {
         scene.file = locator_.file();
         const bool solid = solid_scene();
         if (solid) reject_shell_settings();
+        read_bound_keys(scene, solid);
         read_scene(scene);
         if (solid)
             read_solid(scene);
         else
             read_shell(scene);
-        read_material(scene);
         if (!solid) read_model(scene);
-        read_stepping(scene);
         if (solid) {
             read_solid_constraints(scene);
         } else {
@@ -559,6 +592,18 @@ class SceneReader {
     }
 
   private:
+    // Every key bound to one Scene field (parameters.hpp, Binding), in one loop; the rules that
+    // involve other keys are checked by the readers below. A key without a default that is
+    // absent leaves its field as it is.
+    void read_bound_keys(Scene& scene, bool solid) {
+        for (const KeySpec& spec : scene_key_table().keys) {
+            if (!spec.bind.bound() || spec.path.starts_with(solid ? "shell." : "solid.")) continue;
+            const bool always =
+                spec.presence == Presence::required || spec.presence == Presence::defaulted;
+            if (always || keys_.has(spec.path)) keys_.read_bound(spec, scene);
+        }
+    }
+
     // True for a [solid] scene; exactly one of [shell] and [solid] is required.
     bool solid_scene() const {
         const toml::node* shell = root_.get("shell");
@@ -652,18 +697,12 @@ class SceneReader {
         if (name && (name->empty() || name->find('/') != std::string::npos))
             keys_.fail("scene.name", "\"" + *name + "\" cannot name an output directory",
                        allowed_values(key_spec(scene_key_table(), "scene.name")));
-        scene.static_solve = keys_.boolean("scene.static");
         if (scene.static_solve) {
             if (keys_.has("scene.duration"))
                 keys_.fail("scene.duration",
                            "is not used by a static solve (scene.static = true): it relaxes "
                            "until equilibrium, up to static.max_iterations steps",
                            "no scene.duration with scene.static = true");
-            scene.static_tolerance = keys_.number("static.tolerance");
-            scene.static_max_iterations = keys_.integer("static.max_iterations");
-            scene.static_load_steps = static_cast<int>(std::min<long long>(
-                keys_.integer("static.load_steps"), std::numeric_limits<int>::max()));
-            scene.static_linear = keys_.boolean("static.linear");
             scene.static_method = keys_.choice("static.method") == 0 ? StaticMethod::newton
                                                                      : StaticMethod::relaxation;
             if (scene.static_linear && scene.static_method == StaticMethod::relaxation)
@@ -750,32 +789,13 @@ class SceneReader {
             break;
         }
         }
-        scene.thickness = keys_.number("shell.thickness");
-        std::ranges::copy(keys_.vector<3>("shell.translate"), shell.translate);
         const auto axis = keys_.direction("shell.rotate_axis");
         axis_angle_rotation(axis, keys_.number("shell.rotate_angle") * degree, shell.rotation);
-    }
-
-    void read_material(Scene& scene) {
-        scene.material.young = keys_.number("material.young");
-        scene.material.poisson = keys_.number("material.poisson");
-        scene.material.density = keys_.number("material.density");
     }
 
     void read_model(Scene& scene) {
         scene.rotations =
             keys_.choice("model.rotations") == 0 ? Rotations::small : Rotations::finite;
-        scene.theta_max = keys_.number("model.theta_max");
-        scene.rotary_inertia_scaling = keys_.automatic_boolean("model.rotary_inertia_scaling");
-        scene.director_hourglass = keys_.automatic_boolean("model.director_hourglass");
-    }
-
-    void read_stepping(Scene& scene) {
-        scene.safety = keys_.number("time.safety");
-        scene.energy_growth = keys_.number("checks.energy_growth");
-        scene.check_interval = static_cast<int>(
-            std::min<long long>(keys_.integer("checks.interval"), std::numeric_limits<int>::max()));
-        scene.output_interval = keys_.number("output.interval");
     }
 
     // Rejects every key of the table (below the registry prefix) that the chosen variant does
@@ -1018,21 +1038,14 @@ class SceneReader {
     }
 
     void read_damping_and_contact(Scene& scene) {
-        scene.damping.mass = keys_.number("damping.mass");
-        scene.damping.strain_rate = keys_.number("damping.strain_rate");
-        scene.damping.start = keys_.number("damping.start");
         read_obstacles(scene);
-        scene.self_contact.enabled = keys_.boolean("self_contact.enabled");
         if (scene.self_contact.enabled && scene.static_solve &&
             scene.static_method == StaticMethod::newton)
             keys_.fail("self_contact.enabled",
                        "cannot be true in a Newton static solve: its tangent couples only "
                        "stencil neighbours",
                        "static.method = \"relaxation\" with self-contact");
-        if (scene.self_contact.enabled) {
-            scene.self_contact.distance = keys_.number("self_contact.distance");
-            scene.self_contact.stiffness = keys_.number("self_contact.stiffness");
-        } else {
+        if (!scene.self_contact.enabled) {
             for (const char* key : {"self_contact.distance", "self_contact.stiffness"})
                 if (keys_.has(key))
                     keys_.fail(key, "is used only with self_contact.enabled = true",
@@ -1043,13 +1056,7 @@ class SceneReader {
                 if (keys_.has(key))
                     keys_.fail(key, "is unused: the scene has no [[obstacle]] and no self-contact",
                                "an [[obstacle]] or self_contact.enabled = true");
-            return;
         }
-        if (keys_.has("contact.stiffness"))
-            scene.contact.stiffness = keys_.number("contact.stiffness");
-        scene.contact.friction = keys_.number("contact.friction");
-        if (keys_.has("contact.distance"))
-            scene.contact.distance = keys_.number("contact.distance");
     }
 
     void read_initial(Scene& scene) {
@@ -1143,23 +1150,10 @@ class SceneReader {
     }
 
     void read_render(RenderSettings& settings) {
-        settings.width = static_cast<int>(keys_.integer("render.width"));
-        settings.height = static_cast<int>(keys_.integer("render.height"));
-        settings.fps = keys_.number("render.fps");
-        settings.time_scale = keys_.number("render.time_scale");
-        settings.png_compression = static_cast<int>(keys_.integer("render.png_compression"));
         render::DrawOptions& draw = settings.draw;
         const auto background = keys_.vector<3>("render.background");
         draw.background = {static_cast<float>(background[0]), static_cast<float>(background[1]),
                            static_cast<float>(background[2])};
-        draw.surface = keys_.boolean("render.surface");
-        draw.masters = keys_.boolean("render.masters");
-        draw.slaves = keys_.boolean("render.slaves");
-        draw.directors = keys_.boolean("render.directors");
-        draw.ground = keys_.boolean("render.ground");
-        draw.markers = keys_.boolean("render.markers");
-        draw.colour_bar = keys_.boolean("render.colour_bar");
-        draw.overlay = keys_.boolean("render.overlay");
         draw.colour_field = field_of(keys_.choice("render.field"));
         const auto range = keys_.range("render.range");
         draw.automatic_range = !range;
@@ -1167,16 +1161,9 @@ class SceneReader {
             draw.range_min = (*range)[0];
             draw.range_max = (*range)[1];
         }
-        draw.director_length = keys_.number("render.director_length");
-        draw.displacement_scale = keys_.number("render.displacement_scale");
-        draw.samples = static_cast<int>(keys_.integer("render.samples"));
     }
 
     void read_camera(const Scene& scene, render::Camera& camera) {
-        camera.azimuth = keys_.number("camera.azimuth");
-        camera.elevation = keys_.number("camera.elevation");
-        camera.distance = keys_.number("camera.distance");
-        camera.field_of_view = keys_.number("camera.fov");
         camera.projection = keys_.choice("camera.projection") == 0
                                 ? render::Projection::perspective
                                 : render::Projection::orthographic;
@@ -1228,9 +1215,38 @@ class SceneReader {
 } // namespace
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
-    toml::table root = parse_scene_file(path);
-    const Locator locator(path, apply_overrides(root, overrides));
+    return SceneSource(path).load(overrides);
+}
+
+struct SceneSource::Parsed {
+    toml::table root;
+};
+
+SceneSource::SceneSource(std::string path)
+    : path_(std::move(path)), parsed_(std::make_unique<const Parsed>(parse_scene_file(path_))) {}
+SceneSource::~SceneSource() = default;
+SceneSource::SceneSource(SceneSource&&) noexcept = default;
+SceneSource& SceneSource::operator=(SceneSource&&) noexcept = default;
+
+Scene SceneSource::load(const std::vector<std::string>& overrides) const {
+    toml::table root = parsed_->root;
+    const Locator locator(path_, apply_overrides(root, overrides));
     return SceneReader(locator, root).read();
+}
+
+std::optional<std::string>
+SceneSource::value_text(const std::string& key, const std::vector<std::string>& overrides) const {
+    const KeyReference reference = key_reference(key);
+    toml::table root = parsed_->root;
+    apply_overrides(root, overrides);
+    if (const toml::node* node = root.at_path(reference.canonical).node()) {
+        std::ostringstream text;
+        node->visit([&](const auto& value) { text << value; });
+        return text.str();
+    }
+    const KeySpec* spec = find_key(*reference.table, reference.path);
+    if (spec && spec->presence == Presence::defaulted) return std::string(spec->default_value);
+    return std::nullopt;
 }
 
 } // namespace hmps

@@ -11,6 +11,7 @@
 #include "render/renderer.hpp"
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <variant>
@@ -101,9 +102,8 @@ struct SpinStart {
     double axis[3] = {0, 0, 1};                  // unit
     std::optional<std::array<double, 3>> center; // m; nullopt: reference bounding-box centre
 };
-using InitialCondition =
-    std::variant<RestStart, CantileverModeStart, UniformStart, SpinStart, RandomPerturbation,
-                 CheckerboardStart>;
+using InitialCondition = std::variant<RestStart, CantileverModeStart, UniformStart, SpinStart,
+                                      RandomPerturbation, CheckerboardStart>;
 
 // [render] and [camera]: how frames look and at which simulated times they are taken.
 struct RenderSettings {
@@ -163,5 +163,30 @@ struct Scene {
 // arrays of tables ("constraint[0].type"); index == current length appends an entry.
 // Throws InputError.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// A scene file read and parsed once, so a running session can validate a changed key without
+// reading the file again: load() gives what load_scene() gives for the file's content as it
+// was when constructed. Throws InputError (as load_scene) for a file that cannot be read or
+// parsed.
+class SceneSource {
+  public:
+    explicit SceneSource(std::string path);
+    ~SceneSource();
+    SceneSource(SceneSource&&) noexcept;
+    SceneSource& operator=(SceneSource&&) noexcept;
+
+    const std::string& path() const { return path_; }
+    Scene load(const std::vector<std::string>& overrides) const;
+    // The value of a key (as "damping.mass" or "load[0].acceleration") with the overrides
+    // applied, as TOML text: as written, or the registry default when absent; nullopt when
+    // absent without a default. Throws InputError for an unknown key.
+    std::optional<std::string> value_text(const std::string& key,
+                                          const std::vector<std::string>& overrides) const;
+
+  private:
+    struct Parsed;
+    std::string path_;
+    std::unique_ptr<const Parsed> parsed_;
+};
 
 } // namespace hmps

@@ -346,7 +346,8 @@ Setup build_setup(const Scene& scene) {
                 setup.model.reference_position[3 * static_cast<std::size_t>(probe.master) + i];
         setup.probes.push_back(probe);
     }
-    setup.dt_stable = stable_time_step(setup.model, setup.state);
+    setup.dt_elastic = elastic_time_step(setup.model, setup.state);
+    setup.dt_stable = stable_time_step_from_elastic(setup.model, setup.dt_elastic);
     setup.dt = scene.safety * setup.dt_stable;
     return setup;
 }

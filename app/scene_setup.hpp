@@ -27,8 +27,9 @@ struct Setup {
     // Rectangles: cells and actual steps, after rounding the requested spacing; all zero for
     // other geometries.
     RectangleLattice lattice;
-    double dt_stable = 0.0; // s
-    double dt = 0.0;        // scene.safety * dt_stable
+    double dt_elastic = 0.0; // s: the elastic part of dt_stable (elastic_time_step)
+    double dt_stable = 0.0;  // s
+    double dt = 0.0;         // scene.safety * dt_stable
 };
 
 // The reference surface of the scene's shell, placed (translate, rotate). Throws InputError for

@@ -1,7 +1,10 @@
 #include "session.hpp"
 
 #include "errors.hpp"
+#include "live_parameters.hpp"
+#include "number_format.hpp"
 #include "output.hpp"
+#include "overrides.hpp"
 #include "scene_setup.hpp"
 #include "vtk_output.hpp"
 
@@ -17,10 +20,6 @@
 
 namespace hmps {
 namespace {
-
-bool changes_only_the_picture(const std::string& key) {
-    return key.starts_with("render.") || key.starts_with("camera.");
-}
 
 std::string key_of(const std::string& override_text) {
     const std::string key = override_text.substr(0, override_text.find('='));
@@ -50,7 +49,7 @@ std::vector<float> column_values(const Timeseries& timeseries, const std::string
 Session::Session(std::string scene_file, std::vector<std::string> overrides,
                  std::optional<double> until)
     : scene_file_(std::move(scene_file)), overrides_(std::move(overrides)), until_(until),
-      scene_(load_scene(scene_file_, overrides_)) {
+      source_(scene_file_), scene_(source_.load(overrides_)) {
     build_run();
 }
 
@@ -76,6 +75,7 @@ void Session::build_run() {
         settings.dt = setup.dt;
         lattice_ = setup.lattice;
         dt_stable_ = setup.dt_stable;
+        dt_elastic_ = setup.dt_elastic;
         solid_run_.reset();
         run_ = std::make_unique<Run>(std::move(setup.model), std::move(setup.state),
                                      std::move(setup.probes), settings);
@@ -139,11 +139,31 @@ void Session::tick(double wall_seconds) {
 }
 
 void Session::step(long long count) {
-    advance([count](auto& run) { run.advance_steps(count); });
+    make_due_changes();
+    const long long end = steps() + count;
+    while (!replay_.empty() && replay_.front().step < end) {
+        const long long to_change = replay_.front().step - steps();
+        advance([to_change](auto& run) { run.advance_steps(to_change); });
+        make_due_changes();
+    }
+    const long long rest = end - steps();
+    advance([rest](auto& run) { run.advance_steps(rest); });
+    make_due_changes();
 }
 
 void Session::advance_to(double time) {
+    make_due_changes();
+    while (!replay_.empty() && replay_.front().step < steps_to_reach(time)) {
+        const long long to_change = replay_.front().step - steps();
+        advance([to_change](auto& run) { run.advance_steps(to_change); });
+        make_due_changes();
+    }
     advance([time](auto& run) { run.advance_to(time); });
+    make_due_changes();
+}
+
+long long Session::steps_to_reach(double time) const {
+    return solid_run_ ? solid_run_->steps_to_reach(time) : run_->steps_to_reach(time);
 }
 
 void Session::check() {
@@ -151,27 +171,108 @@ void Session::check() {
 }
 
 void Session::reset() {
+    ParameterChange change;
+    change.step = steps();
+    change.time = time();
+    change.reset = true;
     build_run();
+    changes_.push_back(change);
 }
 
-void Session::set_parameter(const std::string& key, const std::string& value) {
-    const std::string assignment = key + "=" + value;
+Effect Session::effect_of(const std::string& key) const {
+    const KeyReference reference = key_reference(key);
+    const KeySpec* spec = find_key(*reference.table, reference.path);
+    const Effect effect = spec ? spec->effect : Effect::restart;
+    if (effect == Effect::display) return effect;
+    if (solid_run_) return Effect::restart;
+    // A new [[load]] entry (an index past the last) changes the model's loads.
+    if (reference.index && reference.table == &load_key_table() &&
+        *reference.index >= scene_.loads.size())
+        return Effect::restart;
+    return effect;
+}
+
+std::string Session::get(const std::string& key) const {
+    const KeyReference reference = key_reference(key);
+    if (reference.table == &scene_key_table())
+        if (const KeySpec* spec = find_key(scene_key_table(), reference.path);
+            spec && spec->bind.bound() && !spec->path.starts_with(solid() ? "shell." : "solid."))
+            return bound_value_text(*spec, scene_);
+    return source_.value_text(reference.canonical, overrides_).value_or("");
+}
+
+void Session::set(const std::string& key, const std::string& value) {
+    const KeyReference reference = key_reference(key);
+    const std::string assignment = reference.canonical + "=" + value;
     // A key set again replaces its earlier override, so the list stays one entry per key.
     std::vector<std::string> overrides;
     for (const std::string& existing : overrides_)
-        if (key_of(existing) != key_of(assignment)) overrides.push_back(existing);
+        if (key_of(existing) != reference.canonical) overrides.push_back(existing);
     overrides.push_back(assignment);
-    Scene scene = load_scene(scene_file_, overrides);
-    overrides_ = std::move(overrides);
-    const std::string changed = key_of(assignment);
+    Scene next = source_.load(overrides);
     // The view a front end chose with set_camera() survives every other change.
-    if (!changed.starts_with("camera.")) scene.render.camera = scene_.render.camera;
-    if (changes_only_the_picture(changed)) {
-        scene_.render = scene.render;
-        return;
+    if (!reference.canonical.starts_with("camera.")) next.render.camera = scene_.render.camera;
+    ParameterChange change{.step = steps(),
+                           .time = time(),
+                           .key = reference.canonical,
+                           .value = value,
+                           .effect = effect_of(reference.canonical)};
+    const double end_time = until_.value_or(next.duration);
+    switch (change.effect) {
+    case Effect::display:
+        scene_.render = next.render;
+        break;
+    case Effect::live:
+        dt_stable_ = apply_live_keys(next, end_time, dt_elastic_, *run_).dt_stable;
+        scene_ = std::move(next);
+        break;
+    case Effect::rebuild_keep_state: {
+        const StepLimits limits = rebuild_keep_state(next, end_time, *run_);
+        dt_elastic_ = limits.dt_elastic;
+        dt_stable_ = limits.dt_stable;
+        scene_ = std::move(next);
+        break;
     }
-    scene_ = std::move(scene);
-    reset();
+    case Effect::restart: {
+        Scene previous = std::move(scene_);
+        scene_ = std::move(next);
+        try {
+            build_run();
+        } catch (...) {
+            scene_ = std::move(previous);
+            throw;
+        }
+        break;
+    }
+    }
+    overrides_ = std::move(overrides);
+    changes_.push_back(change);
+}
+
+void Session::replay(const std::vector<ParameterChange>& changes, const std::string& file) {
+    replay_.assign(changes.begin(), changes.end());
+    replay_file_ = file;
+    make_due_changes();
+}
+
+void Session::make_due_changes() {
+    while (!replay_.empty() && replay_.front().step <= steps()) {
+        const ParameterChange change = replay_.front();
+        replay_.pop_front();
+        const std::string where = replay_file_ + ":" + std::to_string(change.line) + ": ";
+        if (change.step < steps())
+            throw InputError(where + "step " + std::to_string(change.step) +
+                             " has passed: the run is at step " + std::to_string(steps()) +
+                             "; allowed: steps in the order the run makes them");
+        try {
+            if (change.reset)
+                reset();
+            else
+                set(change.key, change.value);
+        } catch (const InputError& error) {
+            throw InputError(where + error.what());
+        }
+    }
 }
 
 render::FrameInfo Session::frame_info() const {
@@ -236,6 +337,7 @@ RunSummary Session::summary() const {
 
 void Session::write_run_outputs(const std::filesystem::path& directory) const {
     hmps::write_run_outputs(directory, timeseries(), summary());
+    write_files(directory, {{"changes.jsonl", changes_jsonl(changes_)}});
 }
 
 std::string Session::vtk_text() const {

@@ -6,6 +6,7 @@
 // SolidRun; everything but run() and state() (the shell's own) works for both.
 #pragma once
 
+#include "changes_log.hpp"
 #include "run.hpp"
 #include "scene.hpp"
 #include "solid_run.hpp"
@@ -15,6 +16,7 @@
 #include "render/offscreen_context.hpp"
 #include "render/renderer.hpp"
 
+#include <deque>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -65,13 +67,29 @@ class Session {
     const std::string& failure() const { return failure_; }
 
     // Rebuilds the run from the loaded scene: t = 0, the same state bit for bit, records
-    // cleared, paused.
+    // cleared, paused. Logged in changes() as a reset.
     void reset();
-    // Changes one scene key as `--set key=value` would, re-reading the scene file with the
-    // override; an invalid value throws InputError and changes nothing. render.* and camera.*
-    // keys take effect at the next frame without a reset; any other key rebuilds the run
-    // (reset()).
-    void set_parameter(const std::string& key, const std::string& value);
+    // The current value of a scene key ("damping.mass", "load[0].acceleration") as TOML text:
+    // the Scene field the key is bound to (parameters.hpp), else the value in the file with
+    // the overrides, else the registry default; "" for an absent key without a default.
+    // Throws InputError for an unknown key.
+    std::string get(const std::string& key) const;
+    // Changes one scene key as `--set key=value` would: validated by the scene reader, with
+    // its messages, on the file as read at the start (an invalid value throws InputError and
+    // changes nothing), then applied by the key's effect (`hmps keys`): display keys at the
+    // next frame; live keys at the next step, time and step going on (live_parameters.hpp);
+    // rebuild-keep-state keys by a new model on the same lattice with the state carried over;
+    // restart keys rebuild the run at t = 0. In a [solid] scene every key but the display
+    // keys restarts. Every change is logged in changes().
+    void set(const std::string& key, const std::string& value);
+    // The effect a change of the key has in this session.
+    Effect effect_of(const std::string& key) const;
+    // The changes made so far, in order, for changes.jsonl (changes_log.hpp).
+    const std::vector<ParameterChange>& changes() const { return changes_; }
+    // Makes the changes of a changes.jsonl again, each when the run reaches its step: the
+    // stepping methods stop there, make it, and go on. A change that cannot be made throws
+    // InputError naming file:line.
+    void replay(const std::vector<ParameterChange>& changes, const std::string& file);
     // The camera of the next frames, until a camera.* parameter derives it from the scene
     // file and the camera overrides again; other parameters keep it.
     void set_camera(const render::Camera& camera) { scene_.render.camera = camera; }
@@ -84,7 +102,7 @@ class Session {
     // Wall time spent stepping since the last reset, and the summary of the run so far.
     double stepping_seconds() const { return stepping_seconds_; }
     RunSummary summary() const;
-    // timeseries.csv and summary.json in the directory (see output.hpp).
+    // timeseries.csv, summary.json (see output.hpp) and changes.jsonl in the directory.
     void write_run_outputs(const std::filesystem::path& directory) const;
     // The current state as one VTK file: .vtp for a shell, .vtu for a solid (vtk_output.hpp);
     // the extension is the one to give VtkSeries.
@@ -94,6 +112,8 @@ class Session {
   private:
     void build_run();
     template <class Advance> void advance(Advance advance_run);
+    void make_due_changes();
+    long long steps_to_reach(double time) const;
     render::FrameInfo frame_info() const;
     const Timeseries& timeseries() const;
     const std::vector<Probe>& probes() const;
@@ -101,11 +121,16 @@ class Session {
     std::string scene_file_;
     std::vector<std::string> overrides_;
     std::optional<double> until_;
+    SceneSource source_; // the file as read at the start
     Scene scene_;
     std::unique_ptr<Run> run_;            // a [shell] scene
     std::unique_ptr<SolidRun> solid_run_; // a [solid] scene
     RectangleLattice lattice_;
     double dt_stable_ = 0.0;
+    double dt_elastic_ = 0.0; // the elastic part of dt_stable_, for live changes
+    std::vector<ParameterChange> changes_;
+    std::deque<ParameterChange> replay_; // changes still to make again
+    std::string replay_file_;
     bool running_ = false;
     std::string failure_;
     double stepping_seconds_ = 0.0;

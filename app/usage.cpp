@@ -56,6 +56,9 @@ const char* const run_outputs =
     "                   balance total - external_work + dissipated), linear and angular\n"
     "                   momentum, max_rotation, contact, external_work, dissipated, and\n"
     "                   <probe>_ux/_uy/_uz per probe, at t = 0 and every output.interval\n"
+    "  changes.jsonl    the parameter changes of a steered run (Session::set), one\n"
+    "                   JSON object per line with the step it was made at; empty\n"
+    "                   for a run without changes\n"
     "  summary.json     status (\"ok\"/\"failed\") and message, geometry, sizes, dt,\n"
     "                   rotary inertia scaling and why, cost, energy error, a static\n"
     "                   solve's convergence (\"static\"), and per probe its master, final\n"
@@ -84,11 +87,33 @@ std::string run_usage() {
            "                   as DIR/<scene name>_NNNNNN.vtu (VTK UnstructuredGrid:\n"
            "                   masters, lattice cells as hexahedra, displacement, velocity)\n"
            "  --vtk-interval T simulated seconds between VTK files (> 0; default the\n"
-           "                   timeseries interval, output.interval)\n" +
+           "                   timeseries interval, output.interval)\n"
+           "  --replay FILE    make the parameter changes of a changes.jsonl (written by an\n"
+           "                   earlier, steered run) again at the same steps: the same run\n"
+           "                   bit for bit\n" +
            run_threads_option + quiet_help_options +
            "\n"
            "Outputs in DIR (each written completely or not at all):\n" +
            run_outputs + "\n" + exit_codes;
+}
+
+std::string keys_usage() {
+    return "Usage: hmps keys [PATTERN]\n"
+           "\n"
+           "Prints the scene keys as Markdown tables: type, unit, default, allowed values,\n"
+           "when a change takes effect in a running session, and what the key does.\n"
+           "Entries of arrays of tables are named by their array: load.acceleration is\n"
+           "the acceleration of a [[load]] entry.\n"
+           "\n"
+           "  PATTERN          only the keys that contain it (damping), or that match it\n"
+           "                   as a glob with * and ? (load.*, *.friction); exit 2 when\n"
+           "                   none does\n"
+           "  --help           this text\n"
+           "\n"
+           "Takes effect: display (the next frame), live (the next step, without a\n"
+           "restart), rebuild-keep-state (a new model on the same lattice, the state\n"
+           "carried over), restart (the run starts again at t = 0). In a [solid] scene\n"
+           "every key but the display keys restarts.\n";
 }
 
 std::string render_usage() {
@@ -172,7 +197,7 @@ std::string usage_text() {
            "                                 ... and record a movie (.mp4 or .gif, via ffmpeg)\n"
            "  hmps snapshot SCENE --time T -o FILE.png [options]\n"
            "                                 one picture of the state at time T\n"
-           "  hmps keys                      print every scene key as a Markdown table\n"
+           "  hmps keys [PATTERN]            print the scene keys as Markdown tables\n"
            "  hmps --help                    this text; `hmps COMMAND --help` for each command\n"
            "\n"
            "run, render and record take --vtk DIR for VTK files (ParaView) of the shell\n"
@@ -189,6 +214,7 @@ std::string usage_text() {
 }
 
 std::string command_usage_text(const std::string& command) {
+    if (command == "keys") return keys_usage();
     if (command == "render") return render_usage();
     if (command == "record") return record_usage();
     if (command == "snapshot") return snapshot_usage();

@@ -128,9 +128,16 @@ double stable_time_step(const Model& model) {
 }
 
 double stable_time_step(const Model& model, const State& initial) {
+    return stable_time_step_from_elastic(model, elastic_time_step(model, initial));
+}
+
+double elastic_time_step(const Model& model, const State& initial) {
     const double omega_max = highest_frequency(model, initial);
     const double measured = omega_max > 0 ? 2.0 / omega_max : formula_time_step(model);
-    const double elastic = std::min(formula_time_step(model), measured);
+    return std::min(formula_time_step(model), measured);
+}
+
+double stable_time_step_from_elastic(const Model& model, double elastic) {
     // The penalty springs add their squared frequency to the elastic one (a master in contact
     // sees both); at rest out of contact the Lanczos estimate does not see them.
     const double undamped =

@@ -23,4 +23,11 @@ double highest_frequency(const Model& model, const State& configuration, int ite
 double stable_time_step(const Model& model);
 double stable_time_step(const Model& model, const State& initial);
 
+// stable_time_step in two parts: the elastic step min(formula_time_step, 2 / highest_frequency)
+// about a configuration, and the step that the contact springs and strain-rate damping leave
+// of it. A change of contact stiffness or damping between steps recomputes the second from
+// the first, without another eigenvalue iteration.
+double elastic_time_step(const Model& model, const State& configuration);
+double stable_time_step_from_elastic(const Model& model, double elastic);
+
 } // namespace hmps

@@ -97,15 +97,15 @@ TEST_CASE("reset returns to the t = 0 state bit for bit, and the run repeats exa
     check_same_state(session.state(), after_twenty);
 }
 
-TEST_CASE("set_parameter rebuilds the run for a physics key", "[session]") {
+TEST_CASE("set rebuilds the run for a physics key", "[session]") {
     Session session = coarse_session();
     session.step(4);
-    session.set_parameter("shell.spacing", "0.5");
+    session.set("shell.spacing", "0.5");
     CHECK(session.run().model().masters == 21 * 21);
     CHECK(session.state().step == 0);
     CHECK(session.scene().spacing == 0.5);
     // The same key set again replaces its earlier value.
-    session.set_parameter("shell.spacing", "2");
+    session.set("shell.spacing", "2");
     CHECK(session.run().model().masters == 6 * 6);
     CHECK(std::count(session.overrides().begin(), session.overrides().end(), "shell.spacing=2") ==
           1);
@@ -116,12 +116,12 @@ TEST_CASE("an invalid parameter throws and changes nothing", "[session][errors]"
     Session session = coarse_session();
     session.step(4);
     try {
-        session.set_parameter("shell.spacing", "-1");
+        session.set("shell.spacing", "-1");
         FAIL("no InputError");
     } catch (const InputError& error) {
         CHECK_THAT(error.what(), Contains("--set shell.spacing") && Contains("allowed"));
     }
-    CHECK_THROWS_AS(session.set_parameter("shell.spacng", "1"), InputError);
+    CHECK_THROWS_AS(session.set("shell.spacng", "1"), InputError);
     CHECK(session.state().step == 4);
     CHECK(session.run().model().masters == 121);
     CHECK(session.overrides() == std::vector<std::string>{"shell.spacing=1"});
@@ -131,8 +131,8 @@ TEST_CASE("render and camera parameters change live, without a reset", "[session
     Session session = coarse_session();
     session.step(4);
     const State before = session.state();
-    session.set_parameter("render.field", "von_mises");
-    session.set_parameter("camera.azimuth", "10");
+    session.set("render.field", "von_mises");
+    session.set("camera.azimuth", "10");
     CHECK(session.scene().render.draw.colour_field == Field::von_mises);
     CHECK(session.scene().render.camera.azimuth == 10.0);
     check_same_state(session.state(), before);
@@ -144,12 +144,12 @@ TEST_CASE("render and camera parameters change live, without a reset", "[session
     check_same_state(session.state(), before);
     // The chosen view survives other parameters, a physics change included; a camera key
     // derives the camera from the scene again.
-    session.set_parameter("render.width", "640");
+    session.set("render.width", "640");
     CHECK(session.scene().render.camera.elevation == 60.0);
-    session.set_parameter("shell.thickness", "1");
+    session.set("shell.thickness", "1");
     CHECK(session.scene().render.camera.elevation == 60.0);
     CHECK(session.state().step == 0);
-    session.set_parameter("camera.distance", "30");
+    session.set("camera.distance", "30");
     CHECK(session.scene().render.camera.elevation == 30.0);
     CHECK(session.scene().render.camera.azimuth == 10.0);
 }
@@ -183,7 +183,7 @@ TEST_CASE("frame() draws the current state at the render size", "[session][rende
     REQUIRE(image.rgb.size() == 96u * 64u * 3u);
     CHECK(std::any_of(image.rgb.begin(), image.rgb.end(), [](std::uint8_t v) { return v < 128; }));
     // A live size change resizes the renderer.
-    session.set_parameter("render.width", "48");
+    session.set("render.width", "48");
     const render::Image smaller = session.frame();
     CHECK(smaller.width == 48);
     CHECK(smaller.height == 64);
@@ -246,12 +246,12 @@ TEST_CASE("a session on a [solid] scene steps, resets and reports a SolidRun", "
     CHECK(session.steps() == 0);
     session.advance_to(0.25);
     check_same_solid_state(session.solid_run().state(), stepped);
-    session.set_parameter("render.field", "\"displacement\"");
+    session.set("render.field", "\"displacement\"");
     CHECK(session.steps() == stepped.step);
     // Any other key rebuilds the run from the scene.
-    session.set_parameter("initial.amplitude", "0.02");
+    session.set("initial.amplitude", "0.02");
     CHECK(session.steps() == 0);
-    CHECK_THROWS_AS(session.set_parameter("render.field", "\"von_mises\""), InputError);
+    CHECK_THROWS_AS(session.set("render.field", "\"von_mises\""), InputError);
 }
 
 TEST_CASE("a [solid] session draws frames and writes the solid run's outputs",
