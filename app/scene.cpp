@@ -488,7 +488,7 @@ class KnownKeyCheck {
     const Locator& locator_;
 };
 
-toml::table parse_scene_file(const std::string& path) {
+std::string read_scene_file(const std::string& path) {
     namespace fs = std::filesystem;
     std::error_code error;
     if (!fs::exists(path, error)) throw InputError(path + ": cannot read scene file: no such file");
@@ -499,8 +499,13 @@ toml::table parse_scene_file(const std::string& path) {
     content << in.rdbuf();
     if (!in || in.bad())
         throw InputError(path + ": cannot read scene file: " + std::strerror(errno));
+    return content.str();
+}
+
+// A copied toml::table loses its source positions, so each load parses the text again.
+toml::table parse_scene_text(const std::string& text, const std::string& path) {
     try {
-        return toml::parse(content.str(), std::string_view(path));
+        return toml::parse(text, std::string_view(path));
     } catch (const toml::parse_error& error) {
         std::string description(error.description());
         std::replace(description.begin(), description.end(), '\n', ' ');
@@ -1219,17 +1224,19 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
 }
 
 struct SceneSource::Parsed {
-    toml::table root;
+    std::string text;
 };
 
 SceneSource::SceneSource(std::string path)
-    : path_(std::move(path)), parsed_(std::make_unique<const Parsed>(parse_scene_file(path_))) {}
+    : path_(std::move(path)), parsed_(std::make_unique<const Parsed>(read_scene_file(path_))) {
+    parse_scene_text(parsed_->text, path_); // syntax errors now, not at the first load()
+}
 SceneSource::~SceneSource() = default;
 SceneSource::SceneSource(SceneSource&&) noexcept = default;
 SceneSource& SceneSource::operator=(SceneSource&&) noexcept = default;
 
 Scene SceneSource::load(const std::vector<std::string>& overrides) const {
-    toml::table root = parsed_->root;
+    toml::table root = parse_scene_text(parsed_->text, path_);
     const Locator locator(path_, apply_overrides(root, overrides));
     return SceneReader(locator, root).read();
 }
@@ -1237,7 +1244,7 @@ Scene SceneSource::load(const std::vector<std::string>& overrides) const {
 std::optional<std::string>
 SceneSource::value_text(const std::string& key, const std::vector<std::string>& overrides) const {
     const KeyReference reference = key_reference(key);
-    toml::table root = parsed_->root;
+    toml::table root = parse_scene_text(parsed_->text, path_);
     apply_overrides(root, overrides);
     if (const toml::node* node = root.at_path(reference.canonical).node()) {
         std::ostringstream text;

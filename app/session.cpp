@@ -194,11 +194,13 @@ Effect Session::effect_of(const std::string& key) const {
 
 std::string Session::get(const std::string& key) const {
     const KeyReference reference = key_reference(key);
+    const std::optional<std::string> text = source_.value_text(reference.canonical, overrides_);
+    if (!text) return ""; // absent, without a default
     if (reference.table == &scene_key_table())
         if (const KeySpec* spec = find_key(scene_key_table(), reference.path);
             spec && spec->bind.bound() && !spec->path.starts_with(solid() ? "shell." : "solid."))
             return bound_value_text(*spec, scene_);
-    return source_.value_text(reference.canonical, overrides_).value_or("");
+    return *text;
 }
 
 void Session::set(const std::string& key, const std::string& value) {

@@ -1,5 +1,7 @@
 #include "usage.hpp"
 
+#include "parameters.hpp"
+
 namespace hmps {
 namespace {
 
@@ -98,22 +100,24 @@ std::string run_usage() {
 }
 
 std::string keys_usage() {
-    return "Usage: hmps keys [PATTERN]\n"
-           "\n"
-           "Prints the scene keys as Markdown tables: type, unit, default, allowed values,\n"
-           "when a change takes effect in a running session, and what the key does.\n"
-           "Entries of arrays of tables are named by their array: load.acceleration is\n"
-           "the acceleration of a [[load]] entry.\n"
-           "\n"
-           "  PATTERN          only the keys that contain it (damping), or that match it\n"
-           "                   as a glob with * and ? (load.*, *.friction); exit 2 when\n"
-           "                   none does\n"
-           "  --help           this text\n"
-           "\n"
-           "Takes effect: display (the next frame), live (the next step, without a\n"
-           "restart), rebuild-keep-state (a new model on the same lattice, the state\n"
-           "carried over), restart (the run starts again at t = 0). In a [solid] scene\n"
-           "every key but the display keys restarts.\n";
+    return std::string(
+               "Usage: hmps keys [PATTERN]\n"
+               "\n"
+               "Prints the scene keys as Markdown tables: type, unit, default, allowed values,\n"
+               "when a change takes effect in a running session, and what the key does.\n"
+               "Entries of arrays of tables are named by their array: load.acceleration is\n"
+               "the acceleration of a [[load]] entry.\n"
+               "\n"
+               "  PATTERN          only the keys that contain it (damping), or that match it\n"
+               "                   as a glob with * and ? (load.*, *.friction); exit 2 when\n"
+               "                   none does\n"
+               "  --help           this text\n"
+               "\n"
+               "Takes effect: display (the next frame), live (the next step, without a\n"
+               "restart), rebuild-keep-state (a new model on the same lattice, the state\n"
+               "carried over), restart (the run starts again at t = 0):\n"
+               "\n") +
+           keys_by_effect_markdown();
 }
 
 std::string render_usage() {

@@ -405,10 +405,14 @@ struct StressRun {
 StressRun stress_run(ScratchDirectory& directory, const std::string& name,
                      const std::string& initial, std::vector<std::string> sets) {
     write_text(directory.file(name + ".toml"), cantilever_starting(initial));
-    std::vector<std::string> arguments = {"run",    directory.file(name + ".toml"),
-                                          "--out",  directory.file(name),
-                                          "--quiet", "--threads",
-                                          "1",      "--set",
+    std::vector<std::string> arguments = {"run",
+                                          directory.file(name + ".toml"),
+                                          "--out",
+                                          directory.file(name),
+                                          "--quiet",
+                                          "--threads",
+                                          "1",
+                                          "--set",
                                           "shell.spacing=1"};
     for (const std::string& set : sets)
         arguments.insert(arguments.end(), {"--set", set});
@@ -432,18 +436,19 @@ TEST_CASE("a random start runs bounded at 0.9 of the stable step and stops above
     CHECK(stable.summary["steps"].number == 2000);
     CHECK(stable.summary["energy_rel_error_max"].number < 0.25); // measured 0.16
 
-    const StressRun above = stress_run(directory, "above", random_start,
-                                       {"checks.energy_growth=1", "scene.duration=60",
-                                        "time.safety=1.2"});
+    const StressRun above =
+        stress_run(directory, "above", random_start,
+                   {"checks.energy_growth=1", "scene.duration=60", "time.safety=1.2"});
     CHECK(above.result.exit_code == 3);
-    CHECK_THAT(above.result.err, Contains("numerical failure") && Contains("time.safety (now 1.2)"));
+    CHECK_THAT(above.result.err,
+               Contains("numerical failure") && Contains("time.safety (now 1.2)"));
     CHECK(above.summary["steps"].number < 20); // an unstable step shows within a few steps
 
     // The small model's directors run past their bound too, but the step is the cause.
-    const StressRun small = stress_run(directory, "small", random_start,
-                                       {"checks.energy_growth=1", "scene.duration=60",
-                                        "time.safety=1.2", "model.rotations=small",
-                                        "output.interval=10"});
+    const StressRun small =
+        stress_run(directory, "small", random_start,
+                   {"checks.energy_growth=1", "scene.duration=60", "time.safety=1.2",
+                    "model.rotations=small", "output.interval=10"});
     CHECK(small.result.exit_code == 3);
     CHECK_THAT(small.result.err, Contains("time.safety (now 1.2)"));
     CHECK_THAT(small.result.err, !Contains("smaller load"));
@@ -456,13 +461,13 @@ TEST_CASE("a tip deflection of the order of the length stops `small` at its boun
     const std::string large = "[initial]\ntype = \"cantilever_mode\"\namplitude = 6.5\n";
     const StressRun small = stress_run(directory, "small", large, {"model.rotations=small"});
     CHECK(small.result.exit_code == 3);
-    CHECK_THAT(small.result.err, Contains("model.theta_max = 0.3") &&
-                                     Contains("model.rotations = \"finite\""));
+    CHECK_THAT(small.result.err,
+               Contains("model.theta_max = 0.3") && Contains("model.rotations = \"finite\""));
     const StressRun finite = stress_run(directory, "finite", large, {"model.rotations=finite"});
     INFO(finite.result.err);
     CHECK(finite.result.exit_code == 0);
     CHECK(finite.summary["probes"]["tip"]["first_peak"]["value"].number > 5.0); // measured 7.7 m
-    CHECK(finite.summary["energy_rel_error_max"].number < 0.01);               // measured 0.0033
+    CHECK(finite.summary["energy_rel_error_max"].number < 0.01);                // measured 0.0033
 }
 
 TEST_CASE("a checkerboard start and a 1e-4 thin plate with rotary scaling stay bounded",
@@ -475,9 +480,10 @@ TEST_CASE("a checkerboard start and a 1e-4 thin plate with rotary scaling stay b
     CHECK(checker.result.exit_code == 0);
     CHECK(checker.summary["energy_rel_error_max"].number < 0.1); // measured 0.050
 
-    const StressRun thin = stress_run(directory, "thin", random_start,
-                                      {"checks.energy_growth=1", "scene.duration=60",
-                                       "shell.thickness=0.001", "model.rotary_inertia_scaling=true"});
+    const StressRun thin =
+        stress_run(directory, "thin", random_start,
+                   {"checks.energy_growth=1", "scene.duration=60", "shell.thickness=0.001",
+                    "model.rotary_inertia_scaling=true"});
     INFO(thin.result.err);
     CHECK(thin.result.exit_code == 0);
     CHECK(thin.summary["rotary_inertia_scaling"].boolean);
@@ -487,7 +493,8 @@ TEST_CASE("a checkerboard start and a 1e-4 thin plate with rotary scaling stay b
 
 TEST_CASE("a checkerboard on a triangle mesh is an input error", "[cli][stability][errors]") {
     ScratchDirectory directory;
-    write_text(directory.file("square.obj"), "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n");
+    write_text(directory.file("square.obj"),
+               "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n");
     write_text(directory.file("mesh.toml"),
                "[shell]\ngeometry = \"mesh\"\nfile = \"square.obj\"\nthickness = 0.1\n"
                "[material]\nyoung = 1e6\npoisson = 0.3\ndensity = 1000.0\n"
@@ -495,8 +502,8 @@ TEST_CASE("a checkerboard on a triangle mesh is an input error", "[cli][stabilit
     const CommandResult result = run_hmps({"run", directory.file("mesh.toml"), "--until", "0.1",
                                            "--out", directory.file("out"), "--quiet"});
     check_one_line_error(result);
-    CHECK_THAT(result.err, Contains("initial.type = \"checkerboard\"") &&
-                               Contains("quadrilateral lattice"));
+    CHECK_THAT(result.err,
+               Contains("initial.type = \"checkerboard\"") && Contains("quadrilateral lattice"));
 }
 
 TEST_CASE("hmps run on a [solid] plate gives the solid engine's half period", "[cli][run][solid]") {

@@ -96,7 +96,8 @@ TEST_CASE("a hemisphere spun by more than 180 degrees about a tilted axis stays 
         build_model(make_sphere_cap({1.0, 18 * pi / 180, pi / 2, 2 * pi, 0.35}), settings);
     State state = make_rest_state(model);
     const double rate = 1.0; // rad/s
-    const double omega[3] = {rate / std::sqrt(6.0), rate / std::sqrt(6.0), 2 * rate / std::sqrt(6.0)};
+    const double omega[3] = {rate / std::sqrt(6.0), rate / std::sqrt(6.0),
+                             2 * rate / std::sqrt(6.0)};
     const double center[3] = {0, 0, 0};
     set_rigid_spin(model, state, omega, center);
     const Momenta before = momenta(model, state);
@@ -110,9 +111,9 @@ TEST_CASE("a hemisphere spun by more than 180 degrees about a tilted axis stays 
     const double centrifugal = 1000.0 * rate * rate / 1.0e8;
     CHECK(peak_strain < 20 * centrifugal * kinetic);
     const Momenta after = momenta(model, state);
-    const double scale = std::sqrt(before.angular[0] * before.angular[0] +
-                                   before.angular[1] * before.angular[1] +
-                                   before.angular[2] * before.angular[2]);
+    const double scale =
+        std::sqrt(before.angular[0] * before.angular[0] + before.angular[1] * before.angular[1] +
+                  before.angular[2] * before.angular[2]);
     const double change[3] = {after.angular[0] - before.angular[0],
                               after.angular[1] - before.angular[1],
                               after.angular[2] - before.angular[2]};
@@ -127,12 +128,13 @@ TEST_CASE("a hemisphere spun by more than 180 degrees about a tilted axis stays 
                                   x[3 * i + 2] - x[3 * j + 2]);
             };
             const auto cosine = [&](const std::vector<double>& d) {
-                return d[3 * i] * d[3 * j] + d[3 * i + 1] * d[3 * j + 1] + d[3 * i + 2] * d[3 * j + 2];
+                return d[3 * i] * d[3 * j] + d[3 * i + 1] * d[3 * j + 1] +
+                       d[3 * i + 2] * d[3 * j + 2];
             };
-            stretch = std::max(stretch, std::fabs(distance(state.position) -
-                                                  distance(model.reference_position)));
-            turn = std::max(turn, std::fabs(cosine(state.director) -
-                                            cosine(model.reference_director)));
+            stretch = std::max(
+                stretch, std::fabs(distance(state.position) - distance(model.reference_position)));
+            turn = std::max(turn,
+                            std::fabs(cosine(state.director) - cosine(model.reference_director)));
         }
     // The open rim yields to the centrifugal load by bending, which is softer than the
     // membrane stretch rho w^2 R^3 / E = 1e-5 m; both stay below 0.1 % of the radius.

@@ -413,6 +413,36 @@ TEST_CASE("scenes/README.md embeds the generated key table", "[scene][docs]") {
     CHECK(block == keys_markdown());
 }
 
+TEST_CASE("scenes/README.md embeds the generated list of keys per effect", "[scene][docs]") {
+    const std::string readme = source_file("scenes/README.md");
+    const std::string begin = "<!-- effects:begin -->\n", end = "<!-- effects:end -->";
+    const std::size_t from = readme.find(begin), to = readme.find(end);
+    REQUIRE(from != std::string::npos);
+    REQUIRE(to != std::string::npos);
+    const std::string block = readme.substr(from + begin.size(), to - from - begin.size());
+    CHECK(block == keys_by_effect_markdown());
+    CHECK_THAT(block, Contains("- **live** (") && Contains("`damping.mass`") &&
+                          Contains("`load.acceleration`"));
+}
+
+TEST_CASE("every bound key reads back the value it was given", "[scene]") {
+    // Session::get formats a bound key from its Scene field; that text, given back as an
+    // override, must fill the field with the same bits.
+    // cloth_drape has obstacles and self-contact, so every bound key but static.* applies;
+    // a derived key it does not give (contact.stiffness) has no value to read back.
+    const std::string scene_path = std::string(HMPS_SOURCE_DIR) + "/scenes/cloth_drape.toml";
+    const Scene scene = load_scene(scene_path);
+    for (const KeySpec& spec : scene_key_table().keys) {
+        if (!spec.bind.bound() || spec.path.starts_with("static.") ||
+            spec.presence == Presence::derived)
+            continue;
+        INFO(spec.path);
+        const std::string text = bound_value_text(spec, scene);
+        const Scene again = load_scene(scene_path, {std::string(spec.path) + "=" + text});
+        CHECK(bound_value_text(spec, again) == text);
+    }
+}
+
 TEST_CASE("every registry default is a valid value of its key", "[scene][docs]") {
     // Defaults are parsed as TOML when a key is absent; a scene that omits every defaulted key
     // exercises each of them through the same checks as a written value.
