@@ -1,5 +1,6 @@
 #include "parameters.hpp"
 
+#include "keywords.hpp"
 #include "number_format.hpp"
 #include "scene.hpp"
 
@@ -25,27 +26,18 @@ constexpr Limit at_most(double value) {
     return {value, true};
 }
 
-constexpr std::string_view geometry_choices[] = {"rectangle", "cylinder", "sphere_cap",
-                                                 "hemisphere", "mesh"};
+constexpr auto geometry_choices = keyword_names(geometry_keywords);
 constexpr std::string_view rotation_choices[] = {"small", "finite"};
 constexpr std::string_view initial_choices[] = {"rest", "cantilever_mode", "uniform",
                                                 "spin", "random",          "checkerboard"};
-constexpr std::string_view support_choices[] = {"clamp",    "pin",       "free",
-                                                "symmetry", "diaphragm", "prescribed"};
+constexpr auto support_choices = keyword_names(constraint_keywords);
 constexpr std::string_view hold_choices[] = {"pin", "clamp"};
-constexpr std::string_view load_choices[] = {"gravity", "surface", "pressure",
-                                             "point",   "line",    "moment"};
-constexpr std::string_view obstacle_choices[] = {"plane", "sphere", "box", "cylinder"};
+constexpr auto load_choices = keyword_names(load_keywords);
+constexpr auto obstacle_choices = keyword_names(obstacle_keywords);
 constexpr std::string_view edge_choices[] = {"x-", "x+", "y-", "y+"};
 constexpr std::string_view solid_geometry_choices[] = {"block"};
 constexpr std::string_view face_choices[] = {"x-", "x+", "y-", "y+", "z-", "z+"};
-constexpr std::string_view field_choices[] = {"none",
-                                              "displacement",
-                                              "vertical_displacement",
-                                              "membrane_energy_density",
-                                              "bending_energy_density",
-                                              "von_mises",
-                                              "director_angle"};
+constexpr auto field_choices = keyword_names(field_keywords);
 constexpr std::string_view projection_choices[] = {"perspective", "orthographic"};
 constexpr std::string_view static_method_choices[] = {"newton", "relaxation"};
 

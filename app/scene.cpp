@@ -1,6 +1,7 @@
 #include "scene.hpp"
 
 #include "errors.hpp"
+#include "keywords.hpp"
 #include "number_format.hpp"
 #include "overrides.hpp"
 #include "parameters.hpp"
@@ -532,18 +533,6 @@ constexpr const char* solid_tables =
     "[time], [checks], [output], [initial], [[constraint]] (clamped faces), [[probe]], "
     "[render], [camera]";
 
-// render.field's choices in registry order: "none", then one per engine field.
-std::optional<Field> field_of(std::size_t choice) {
-    constexpr Field fields[] = {Field::displacement,
-                                Field::vertical_displacement,
-                                Field::membrane_energy_density,
-                                Field::bending_energy_density,
-                                Field::von_mises,
-                                Field::director_angle};
-    if (choice == 0) return std::nullopt;
-    return fields[choice - 1];
-}
-
 constexpr double degree = std::numbers::pi / 180.0;
 
 // Row-major rotation by angle (rad) about a unit axis (Rodrigues).
@@ -731,10 +720,7 @@ class SceneReader {
         check_variant_keys(root_["shell"].as_table(), scene_key_table(), "shell", "", "geometry",
                            geometry, "geometry");
         ShellSpec& shell = scene.shell;
-        constexpr GeometryKind kinds[] = {GeometryKind::rectangle, GeometryKind::cylinder,
-                                          GeometryKind::sphere_cap, GeometryKind::hemisphere,
-                                          GeometryKind::mesh};
-        shell.kind = kinds[choice];
+        shell.kind = geometry_keywords[choice].value;
         if (shell.kind != GeometryKind::mesh)
             scene.spacing = keys_.number("shell.spacing", geometry);
         switch (shell.kind) {
@@ -920,14 +906,10 @@ class SceneReader {
             "constraint", constraint_key_table(),
             [&](TableReader& entry, const toml::table& table, const std::string& label,
                 std::string_view type) {
-                constexpr ConstraintKind kinds[] = {
-                    ConstraintKind::clamp,     ConstraintKind::pin,
-                    ConstraintKind::free,      ConstraintKind::symmetry,
-                    ConstraintKind::diaphragm, ConstraintKind::prescribed};
                 ConstraintSpec constraint;
                 constraint.label = label;
                 constraint.location = locator_.where(label, table.source());
-                constraint.kind = kinds[entry.choice("type")];
+                constraint.kind = constraint_keywords[entry.choice("type")].value;
                 constraint.selection = read_selection(scene, entry, table, label, type);
                 if (constraint.kind == ConstraintKind::symmetry ||
                     constraint.kind == ConstraintKind::diaphragm) {
@@ -962,35 +944,16 @@ class SceneReader {
             "load", load_key_table(),
             [&](TableReader& entry, const toml::table& table, const std::string& label,
                 std::string_view type) {
-                constexpr LoadType types[] = {LoadType::gravity,  LoadType::surface,
-                                              LoadType::pressure, LoadType::point,
-                                              LoadType::line,     LoadType::moment};
+                const LoadKeyword& keyword = load_keywords[entry.choice("type")];
                 LoadEntry load;
                 load.label = label;
                 load.location = locator_.where(label, table.source());
-                load.type = types[entry.choice("type")];
-                const char* vector_key = nullptr;
-                switch (load.type) {
-                case LoadType::gravity:
-                    vector_key = "acceleration";
-                    break;
-                case LoadType::surface:
-                    vector_key = "traction";
-                    break;
-                case LoadType::pressure:
+                load.type = keyword.value;
+                if (keyword.vector_key.empty())
                     load.pressure = entry.number("pressure", type);
-                    break;
-                case LoadType::point:
-                case LoadType::line:
-                    vector_key = "force";
-                    break;
-                case LoadType::moment:
-                    vector_key = "moment";
-                    break;
-                }
-                if (vector_key) std::ranges::copy(entry.vector<3>(vector_key, type), load.vector);
-                if (load.type == LoadType::point || load.type == LoadType::line ||
-                    load.type == LoadType::moment)
+                else
+                    std::ranges::copy(entry.vector<3>(keyword.vector_key, type), load.vector);
+                if (keyword.selects_masters)
                     load.selection = read_selection(scene, entry, table, label, type);
                 load.ramp = read_ramp(entry, type);
                 if (entry.has("ramp.end")) {
@@ -1010,16 +973,17 @@ class SceneReader {
             "obstacle", obstacle_key_table(),
             [&](TableReader& entry, const toml::table&, const std::string&, std::string_view type) {
                 Obstacle obstacle;
-                if (type == "plane") {
-                    obstacle.kind = ObstacleKind::plane;
+                obstacle.kind = obstacle_keywords[entry.choice("type")].value;
+                switch (obstacle.kind) {
+                case ObstacleKind::plane:
                     std::ranges::copy(entry.vector<3>("point", type), obstacle.center);
                     std::ranges::copy(entry.direction("normal", type), obstacle.axis);
-                } else if (type == "sphere") {
-                    obstacle.kind = ObstacleKind::sphere;
+                    break;
+                case ObstacleKind::sphere:
                     std::ranges::copy(entry.vector<3>("center", type), obstacle.center);
                     obstacle.radius = entry.number("radius", type);
-                } else if (type == "box") {
-                    obstacle.kind = ObstacleKind::box;
+                    break;
+                case ObstacleKind::box: {
                     const auto lo = entry.vector<3>("min", type);
                     const auto hi = entry.vector<3>("max", type);
                     for (int i = 0; i < 3; ++i) {
@@ -1031,12 +995,14 @@ class SceneReader {
                         obstacle.center[i] = 0.5 * (lo[i] + hi[i]);
                         obstacle.half_extent[i] = 0.5 * (hi[i] - lo[i]);
                     }
-                } else {
-                    obstacle.kind = ObstacleKind::cylinder;
+                    break;
+                }
+                case ObstacleKind::cylinder:
                     std::ranges::copy(entry.vector<3>("center", type), obstacle.center);
                     std::ranges::copy(entry.direction("axis", type), obstacle.axis);
                     obstacle.radius = entry.number("radius", type);
                     obstacle.half_extent[0] = 0.5 * entry.number("length", type);
+                    break;
                 }
                 scene.obstacles.push_back(obstacle);
             });
@@ -1159,7 +1125,7 @@ class SceneReader {
         const auto background = keys_.vector<3>("render.background");
         draw.background = {static_cast<float>(background[0]), static_cast<float>(background[1]),
                            static_cast<float>(background[2])};
-        draw.colour_field = field_of(keys_.choice("render.field"));
+        draw.colour_field = field_keywords[keys_.choice("render.field")].value;
         const auto range = keys_.range("render.range");
         draw.automatic_range = !range;
         if (range) {

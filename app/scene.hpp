@@ -49,10 +49,8 @@ struct ConstraintSpec {
     std::string location; // "FILE:LINE:COL" of the entry, for checks made after reading
 };
 
-enum class LoadType { gravity, surface, pressure, point, line, moment };
-
 struct LoadEntry {
-    LoadType type = LoadType::gravity;
+    LoadKind type = LoadKind::gravity;
     double vector[3] = {0, 0, 0}; // acceleration, traction, force or moment
     double pressure = 0.0;        // Pa
     Selection selection;          // point, line, moment

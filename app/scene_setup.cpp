@@ -1,6 +1,7 @@
 #include "scene_setup.hpp"
 
 #include "errors.hpp"
+#include "keywords.hpp"
 #include "number_format.hpp"
 #include "obj_reader.hpp"
 
@@ -189,17 +190,14 @@ std::vector<LoadSpec> loads(const Selector& select, const Scene& scene) {
     std::vector<LoadSpec> specs;
     for (const LoadEntry& entry : scene.loads) {
         std::vector<int> masters;
-        if (entry.type == LoadType::point || entry.type == LoadType::line ||
-            entry.type == LoadType::moment)
+        if (keyword_of(load_keywords, entry.type).selects_masters)
             masters = select(entry.selection, entry.location, entry.label);
-        if (entry.type == LoadType::line && masters.size() < 2)
+        if (entry.type == LoadKind::line && masters.size() < 2)
             throw InputError(entry.location + ": " + entry.label +
                              ": a line load selects only 1 master; allowed: a selection of at "
                              "least 2 masters along a line (edge, box or plane)");
         LoadSpec spec;
-        constexpr LoadKind kinds[] = {LoadKind::gravity, LoadKind::surface, LoadKind::pressure,
-                                      LoadKind::point,   LoadKind::line,    LoadKind::moment};
-        spec.kind = kinds[static_cast<int>(entry.type)];
+        spec.kind = entry.type;
         std::copy_n(entry.vector, 3, spec.vector);
         spec.pressure = entry.pressure;
         spec.masters = std::move(masters);

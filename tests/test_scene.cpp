@@ -934,7 +934,7 @@ TEST_CASE("overrides from --set reach the new keys, array entries included", "[s
     REQUIRE(scene.loads.size() == 2);
     CHECK(scene.loads[0].ramp.duration == 1.0);
     CHECK(scene.loads[0].vector[2] == -2.0);
-    CHECK(scene.loads[1].type == LoadType::gravity);
+    CHECK(scene.loads[1].type == LoadKind::gravity);
     CHECK(scene.damping.mass == 0.1);
     CHECK(scene.damping.start == 0.5);
     CHECK(scene.loads[0].ramp.end == 2.5);
