@@ -62,7 +62,7 @@ TEST_CASE("hmps keys --help explains patterns and lists the keys per effect", "[
     CHECK(parse_command_line({"keys", "camera"}).options.key_pattern == "camera");
 }
 
-TEST_CASE("--replay is a run flag naming a file", "[cli]") {
+TEST_CASE("run takes a --replay flag naming a file", "[cli]") {
     CHECK(parse_command_line({"run", "s.toml", "--replay", "c.jsonl"}).options.replay == "c.jsonl");
     CHECK_THROWS_AS(parse_command_line({"run", "s.toml", "--replay"}), InputError);
     CHECK_THROWS_AS(parse_command_line({"render", "s.toml", "--frames", "f", "--replay", "c"}),

@@ -388,7 +388,7 @@ TEST_CASE("an invalid set throws the reader's message and changes nothing", "[li
     CHECK(session.steps() == 6);
 }
 
-TEST_CASE("keys take the effect the registry gives them; a [solid] scene restarts", "[live]") {
+TEST_CASE("keys take the effect the registry gives them, and a [solid] scene restarts", "[live]") {
     ScratchDirectory directory;
     const std::string scene = directory.file("steered.toml");
     write_text(scene, steered_scene);
@@ -448,16 +448,18 @@ TEST_CASE("a steered run replayed from its changes.jsonl is the same bit for bit
     CHECK(read_text(second + "/timeseries.csv") == read_text(first + "/timeseries.csv"));
     CHECK(read_text(second + "/changes.jsonl") == read_text(first + "/changes.jsonl"));
 
-    // The command line, on all its threads, makes the same run.
-    const std::string third = directory.file("third");
-    const CommandResult result =
-        run_hmps({"run", scene, "--replay", first + "/changes.jsonl", "--out", third, "-q"});
-    INFO(result.err);
-    REQUIRE(result.exit_code == 0);
-    CHECK(read_text(third + "/timeseries.csv") == read_text(first + "/timeseries.csv"));
-    CHECK(read_text(third + "/changes.jsonl") == read_text(first + "/changes.jsonl"));
+    // The command line, on one thread and on three, makes the same run.
+    for (const char* threads : {"1", "3"}) {
+        INFO("--threads " << threads);
+        const std::string third = directory.file(std::string("third") + threads);
+        const CommandResult result = run_hmps({"run", scene, "--replay", first + "/changes.jsonl",
+                                               "--threads", threads, "--out", third, "-q"});
+        INFO(result.err);
+        REQUIRE(result.exit_code == 0);
+        CHECK(read_text(third + "/timeseries.csv") == read_text(first + "/timeseries.csv"));
+        CHECK(read_text(third + "/changes.jsonl") == read_text(first + "/changes.jsonl"));
+    }
 }
-
 TEST_CASE("a reset is logged and replayed", "[live]") {
     ScratchDirectory directory;
     const std::string scene = directory.file("hanging.toml");
