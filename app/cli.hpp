@@ -1,4 +1,4 @@
-// The command line: `hmps run|render|record|snapshot SCENE [options]`, `hmps keys`,
+// The command line: `hmps run|render|record|snapshot SCENE [options]`, `hmps keys [PATTERN]`,
 // `hmps --help`, `hmps COMMAND --help`.
 #pragma once
 
@@ -34,6 +34,8 @@ struct CommandOptions {
     std::optional<double> checkpoint_interval; // run: s, > 0
     std::optional<std::string> resume;         // run: --resume DIR
     std::optional<std::string> from;           // snapshot, render, record: --from DIR
+    std::optional<std::string> replay;  // run: --replay FILE, a changes.jsonl
+    std::string key_pattern;            // keys: PATTERN, empty for every key
 };
 
 enum class CommandKind { help, keys, run, render, record, snapshot };

@@ -1,5 +1,6 @@
 #include "commands.hpp"
 
+#include "changes_log.hpp"
 #include "checkpoint.hpp"
 #include "errors.hpp"
 #include "movie_encoder.hpp"
@@ -110,6 +111,9 @@ int execute_static(const CommandOptions& options, const Console& console, const 
         throw InputError("--checkpoint-interval: " + scene.file + why +
                          "does not step; allowed: --checkpoint-interval only for scenes run "
                          "in time");
+    if (options.replay)
+        throw InputError("--replay: " + scene.file + why +
+                         "has no steps to change; allowed: --replay for scenes run in time");
     Session session(options.scene, options.overrides);
     const fs::path directory = run_output_directory(options, session);
     const std::unique_ptr<VtkSeries> vtk = vtk_series(options, session);
@@ -204,6 +208,9 @@ int execute_resume(const CommandOptions& options, const Console& console) {
     if (options.checkpoint_interval)
         throw InputError("--checkpoint-interval: --resume keeps the saved run's interval; "
                          "allowed: no --checkpoint-interval with --resume");
+    if (options.replay)
+        throw InputError("--replay: --resume makes the saved run's changes, replayed ones "
+                         "included; allowed: no --replay with --resume");
     const SavedRun saved = open_saved_run(options, *options.resume, "--resume");
     Session session(saved.identity.scene_file, saved.identity.overrides,
                     options.until ? options.until : saved.identity.until);
@@ -234,6 +241,7 @@ int execute_run(const CommandOptions& options, const Console& console) {
         if (scene.static_solve) return execute_static(options, console, scene);
     }
     Session session(options.scene, options.overrides, options.until);
+    if (options.replay) session.replay(read_changes(*options.replay), *options.replay);
     const fs::path directory = run_output_directory(options, session);
     if (options.checkpoint_interval && *options.checkpoint_interval < session.settings().dt)
         throw InputError("--checkpoint-interval: " + format_number(*options.checkpoint_interval) +

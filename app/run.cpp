@@ -84,13 +84,6 @@ void Run::step_engine(long long count) {
     }
 }
 
-void Run::set_model(Model model) {
-    if (model.masters != model_.masters || model.slaves != model_.slaves)
-        throw std::logic_error("Run::set_model: another lattice (" + std::to_string(model.masters) +
-                               " masters, was " + std::to_string(model_.masters) + ")");
-    model_ = std::move(model);
-}
-
 StaticResult Run::solve_static(const StaticSettings& settings, StaticMethod method, bool linear) {
     if (record_.take_initial_check()) check();
     const StaticResult result = linear ? linear_static_response(model_, state_, settings)
@@ -236,6 +229,16 @@ void Run::restore(const ArchiveReader& archive) {
     });
     record_.restore(archive);
     state_ = std::move(state);
+}
+
+void Run::change(const std::function<void(Model&, State&, RunSettings&)>& edit) {
+    RunSettings settings = record_.settings();
+    const int masters = model_.masters, slaves = model_.slaves;
+    edit(model_, state_, settings);
+    if (model_.masters != masters || model_.slaves != slaves)
+        throw std::logic_error("Run::change: another lattice (" + std::to_string(model_.masters) +
+                               " masters, was " + std::to_string(masters) + ")");
+    record_.set_settings(settings, state_.step, state_.time);
 }
 
 } // namespace hmps

@@ -10,6 +10,7 @@
 #include "engine/newton_static.hpp"
 #include "engine/state.hpp"
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -42,11 +43,15 @@ class Run {
     // since t = 0 (RunRecord::energy_error).
     double energy_error(const Energies& e) const { return record_.energy_error(terms(e)); }
 
-    // Between two steps: a new step, output or check interval or energy limit (takes effect
-    // at the next step), or a model with the same masters and stencils (new per-step scalars:
-    // loads, damping, contact; the state is kept as it is).
-    void set_settings(const RunSettings& settings) { record_.set_settings(settings); }
-    void set_model(Model model);
+    // Between two steps: a new step, output or check interval or energy limit, taking effect
+    // at the next step (RunRecord::set_settings).
+    void set_settings(const RunSettings& settings) {
+        record_.set_settings(settings, state_.step, state_.time);
+    }
+    // Between steps, for a parameter change (app/live_parameters.hpp): edit may change the
+    // model (on the same lattice), the state and the settings, which then take effect as
+    // set_settings().
+    void change(const std::function<void(Model&, State&, RunSettings&)>& edit);
 
     const Model& model() const { return model_; }
     const State& state() const { return state_; }

@@ -38,12 +38,12 @@ RunRecord::RunRecord(std::vector<Probe> probes, const RunSettings& settings,
     update_energy_scale(initial);
 }
 
-void RunRecord::set_settings(const RunSettings& settings) {
-    if (settings.output_interval != settings_.output_interval || settings.dt != settings_.dt) {
-        const double last_sample =
-            timeseries_.values[(timeseries_.rows() - 1) * timeseries_.columns.size()];
-        schedule_.restart(last_sample, settings.output_interval, settings.dt);
+void RunRecord::set_settings(const RunSettings& settings, long long step, double time) {
+    if (settings.dt != settings_.dt) {
+        clock_step_ = step;
+        clock_time_ = time;
     }
+    schedule_.retime(settings.output_interval, settings.dt, time);
     settings_ = settings;
 }
 
@@ -102,11 +102,13 @@ void RunRecord::save(ArchiveWriter& archive) const {
     archive.add("energy",
                 std::span<const double>(std::vector<double>{initial_energy_, initial_balance_,
                                                             energy_scale_, max_energy_error_}));
-    archive.add("schedule", std::span<const double>(std::vector<double>{
-                                schedule_.origin(), schedule_.interval(), schedule_.dt()}));
+    archive.add("schedule", std::span<const double>(
+                                std::vector<double>{schedule_.interval(), schedule_.dt()}));
     archive.add("schedule.taken", schedule_.taken());
     archive.add("last_sample_step", last_sample_step_);
     archive.add("initial_state_checked", static_cast<long long>(initial_state_checked_));
+    archive.add("clock.step", clock_step_);
+    archive.add("clock.time", clock_time_);
 }
 
 void RunRecord::restore(const ArchiveReader& archive) {
@@ -123,7 +125,7 @@ void RunRecord::restore(const ArchiveReader& archive) {
     const std::vector<double> settings = archive.f64("settings");
     const std::vector<double> energy = archive.f64("energy");
     const std::vector<double> schedule = archive.f64("schedule");
-    require(settings.size() == 4 && energy.size() == 4 && schedule.size() == 3,
+    require(settings.size() == 4 && energy.size() == 4 && schedule.size() == 2,
             "damaged run record");
     std::vector<double> values = archive.f64("timeseries.values");
     require(values.size() % timeseries_.columns.size() == 0 && !values.empty(),
@@ -146,9 +148,11 @@ void RunRecord::restore(const ArchiveReader& archive) {
     initial_balance_ = energy[1];
     energy_scale_ = energy[2];
     max_energy_error_ = energy[3];
-    schedule_.restore(schedule[0], schedule[1], schedule[2], archive.integer("schedule.taken"));
+    schedule_.restore(schedule[0], schedule[1], archive.integer("schedule.taken"));
     last_sample_step_ = archive.integer("last_sample_step");
     initial_state_checked_ = archive.integer("initial_state_checked") != 0;
+    clock_step_ = archive.integer("clock.step");
+    clock_time_ = archive.scalar("clock.time");
 }
 
 } // namespace hmps

@@ -61,8 +61,9 @@ class RunRecord {
 
     const RunSettings& settings() const { return settings_; }
     // Takes effect at the next step: the schedule keeps the samples already taken and spaces
-    // the next ones at the new output interval.
-    void set_settings(const RunSettings& settings);
+    // the next ones at the new output interval. A new dt starts a new clock segment at the
+    // current step and time, from which steps_to_reach() counts.
+    void set_settings(const RunSettings& settings, long long step, double time);
     const std::vector<Probe>& probes() const { return probes_; }
     const Timeseries& timeseries() const { return timeseries_; }
     const std::vector<std::string>& units() const { return units_; }      // one per column
@@ -74,7 +75,7 @@ class RunRecord {
 
     // The first step count whose time is not before end_time (run_schedule.hpp).
     long long steps_to_reach(double end_time) const {
-        return hmps::steps_to_reach(end_time, settings_.dt);
+        return clock_step_ + hmps::steps_to_reach(end_time - clock_time_, settings_.dt);
     }
     // True once: the first advance checks the initial state before stepping.
     bool take_initial_check();
@@ -135,6 +136,9 @@ class RunRecord {
     SampleSchedule schedule_;
     long long last_sample_step_ = -1;
     bool initial_state_checked_ = false;
+    // The step and time from which the current dt counts (set_settings()).
+    long long clock_step_ = 0;
+    double clock_time_ = 0.0;
 };
 
 // The column names and units of a table.

@@ -24,8 +24,7 @@ inline long long steps_to_reach(double end_time, double dt) {
     return static_cast<long long>(std::ceil(end_time / dt - 1e-9));
 }
 
-// Samples at t = 0, interval, 2 interval, ...: each at the first step end at or after it. After
-// restart(origin, ...) the samples are at origin + interval, origin + 2 interval, ...
+// Samples at t = 0, interval, 2 interval, ...: each at the first step end at or after it.
 class SampleSchedule {
   public:
     // The sample at t = 0 counts as taken.
@@ -33,34 +32,37 @@ class SampleSchedule {
 
     // True when a sample is due at a step ending at this time.
     bool due(double time) const {
-        return time >= origin_ + static_cast<double>(taken_) * interval_ - 1e-6 * dt_;
+        return time >= static_cast<double>(taken_) * interval_ - 1e-6 * dt_;
     }
 
     // True when a sample is due at this step end; then counts it, skipping sample times
     // already passed when the interval is shorter than dt.
     bool take(double time) {
         if (!due(time)) return false;
-        const double passed = std::floor((time - origin_) / interval_ + 1e-9);
+        const double passed = std::floor(time / interval_ + 1e-9);
         taken_ = std::max(taken_ + 1, static_cast<long long>(passed) + 1);
         return true;
     }
 
-    // A new interval or step from a sample taken at origin on.
-    void restart(double origin, double interval, double dt) {
-        origin_ = origin, interval_ = interval, dt_ = dt, taken_ = 1;
+    // From this time on (a live change): a new interval takes its next sample at its first
+    // multiple after now, so every sample stays at a multiple of the interval in force.
+    void retime(double interval, double dt, double now) {
+        if (interval != interval_)
+            taken_ = static_cast<long long>(std::floor(now / interval + 1e-9)) + 1;
+        interval_ = interval;
+        dt_ = dt;
     }
 
-    // The whole schedule, for a checkpoint: {origin, interval, dt} and the samples counted.
-    double origin() const { return origin_; }
+    // The whole schedule, for a checkpoint: {interval, dt} and the samples counted.
     double interval() const { return interval_; }
     double dt() const { return dt_; }
     long long taken() const { return taken_; }
-    void restore(double origin, double interval, double dt, long long taken) {
-        origin_ = origin, interval_ = interval, dt_ = dt, taken_ = taken;
+    void restore(double interval, double dt, long long taken) {
+        interval_ = interval, dt_ = dt, taken_ = taken;
     }
 
   private:
-    double origin_ = 0.0, interval_, dt_;
+    double interval_, dt_;
     long long taken_ = 1;
 };
 

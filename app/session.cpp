@@ -1,8 +1,10 @@
 #include "session.hpp"
 
 #include "errors.hpp"
+#include "live_parameters.hpp"
 #include "number_format.hpp"
 #include "output.hpp"
+#include "overrides.hpp"
 #include "scene_setup.hpp"
 #include "vtk_output.hpp"
 
@@ -18,10 +20,6 @@
 
 namespace hmps {
 namespace {
-
-bool changes_only_the_picture(const std::string& key) {
-    return key.starts_with("render.") || key.starts_with("camera.");
-}
 
 std::string key_of(const std::string& override_text) {
     const std::string key = override_text.substr(0, override_text.find('='));
@@ -80,7 +78,7 @@ std::string static_failure(const StaticResult& result, const Scene& scene) {
 Session::Session(std::string scene_file, std::vector<std::string> overrides,
                  std::optional<double> until)
     : scene_file_(std::move(scene_file)), overrides_(std::move(overrides)), until_(until),
-      scene_(load_scene(scene_file_, overrides_)), run_(build_run()) {}
+      source_(scene_file_), scene_(source_.load(overrides_)), run_(build_run()) {}
 
 Session::~Session() = default;
 
@@ -98,6 +96,7 @@ std::variant<Run, SolidRun> Session::build_run() {
         settings.dt = setup.dt;
         lattice_ = {};
         dt_stable_ = setup.dt_stable;
+        dt_elastic_ = 0.0;
         return std::variant<Run, SolidRun>(std::in_place_type<SolidRun>, std::move(setup.model),
                                            std::move(setup.state), std::move(setup.probes),
                                            settings);
@@ -106,6 +105,7 @@ std::variant<Run, SolidRun> Session::build_run() {
     settings.dt = setup.dt;
     lattice_ = setup.lattice;
     dt_stable_ = setup.dt_stable;
+    dt_elastic_ = setup.dt_elastic;
     return std::variant<Run, SolidRun>(std::in_place_type<Run>, std::move(setup.model),
                                        std::move(setup.state), std::move(setup.probes), settings);
 }
@@ -168,10 +168,12 @@ long long Session::next_checkpoint_step() const {
 }
 
 void Session::advance_to_step(long long end_step) {
+    make_due_changes();
     restore_saved_before(end_step);
     if (!failure_.empty()) throw NumericalFailure(failure_);
     while (steps() < end_step) {
-        const long long stop = checkpoints_ ? std::min(end_step, next_checkpoint_step()) : end_step;
+        long long stop = checkpoints_ ? std::min(end_step, next_checkpoint_step()) : end_step;
+        if (!replay_.empty()) stop = std::min(stop, replay_.front().step);
         const long long before = steps();
         const auto advance_run = [stop](auto& run) { run.advance_to_step(stop); };
         try {
@@ -187,6 +189,7 @@ void Session::advance_to_step(long long end_step) {
             while (next_checkpoint_step() <= steps())
                 ++checkpoints_taken_;
         }
+        make_due_changes();
     }
 }
 
@@ -200,6 +203,11 @@ void Session::step(long long count) {
 }
 
 void Session::advance_to(double time) {
+    make_due_changes();
+    // A replayed change of the step (time.safety) or a restart moves the step that reaches
+    // the time: count it again after each change.
+    while (!replay_.empty() && replay_.front().step < record().steps_to_reach(time))
+        advance_to_step(replay_.front().step);
     advance_to_step(record().steps_to_reach(time));
 }
 
@@ -220,7 +228,7 @@ void Session::solve_static() {
     });
 }
 
-void Session::reset() {
+void Session::rebuild() {
     run_ = build_run();
     failure_.clear();
     static_result_.reset();
@@ -229,24 +237,118 @@ void Session::reset() {
     running_ = false;
 }
 
-void Session::set_parameter(const std::string& key, const std::string& value) {
-    const std::string assignment = key + "=" + value;
+void Session::reset() {
+    ParameterChange change;
+    change.step = steps();
+    change.time = time();
+    change.reset = true;
+    rebuild();
+    changes_.push_back(change);
+}
+
+Effect Session::effect_of(const std::string& key) const {
+    const KeyReference reference = key_reference(key);
+    const KeySpec* spec = find_key(*reference.table, reference.path);
+    const Effect effect = spec ? spec->effect : Effect::restart;
+    if (effect == Effect::display) return effect;
+    if (solid()) return Effect::restart;
+    // A new [[load]] entry (an index past the last) changes the model's loads.
+    if (reference.index && reference.table == &load_key_table() &&
+        *reference.index >= scene_.loads.size())
+        return Effect::restart;
+    return effect;
+}
+
+std::string Session::get(const std::string& key) const {
+    const KeyReference reference = key_reference(key);
+    const std::optional<std::string> text = source_.value_text(reference.canonical, overrides_);
+    if (!text) return ""; // absent, without a default
+    if (reference.table == &scene_key_table())
+        if (const KeySpec* spec = find_key(scene_key_table(), reference.path);
+            spec && spec->bind.bound() && !spec->path.starts_with(solid() ? "shell." : "solid."))
+            return bound_value_text(*spec, scene_);
+    return *text;
+}
+
+void Session::set(const std::string& key, const std::string& value) {
+    const KeyReference reference = key_reference(key);
+    const std::string assignment = reference.canonical + "=" + value;
     // A key set again replaces its earlier override, so the list stays one entry per key.
     std::vector<std::string> overrides;
     for (const std::string& existing : overrides_)
-        if (key_of(existing) != key_of(assignment)) overrides.push_back(existing);
+        if (key_of(existing) != reference.canonical) overrides.push_back(existing);
     overrides.push_back(assignment);
-    Scene scene = load_scene(scene_file_, overrides);
-    overrides_ = std::move(overrides);
-    const std::string changed = key_of(assignment);
+    Scene next = source_.load(overrides);
     // The view a front end chose with set_camera() survives every other change.
-    if (!changed.starts_with("camera.")) scene.render.camera = scene_.render.camera;
-    if (changes_only_the_picture(changed)) {
-        scene_.render = scene.render;
-        return;
+    if (!reference.canonical.starts_with("camera.")) next.render.camera = scene_.render.camera;
+    ParameterChange change{.step = steps(),
+                           .time = time(),
+                           .key = reference.canonical,
+                           .value = value,
+                           .effect = effect_of(reference.canonical)};
+    const double end_time = until_.value_or(next.duration);
+    switch (change.effect) {
+    case Effect::display:
+        scene_.render = next.render;
+        break;
+    case Effect::live:
+        dt_stable_ = apply_live_keys(next, end_time, dt_elastic_, mutable_run()).dt_stable;
+        scene_ = std::move(next);
+        break;
+    case Effect::rebuild_keep_state: {
+        const StepLimits limits = rebuild_keep_state(next, end_time, mutable_run());
+        dt_elastic_ = limits.dt_elastic;
+        dt_stable_ = limits.dt_stable;
+        scene_ = std::move(next);
+        break;
     }
-    scene_ = std::move(scene);
-    reset();
+    case Effect::restart: {
+        Scene previous = std::move(scene_);
+        scene_ = std::move(next);
+        try {
+            rebuild();
+        } catch (...) {
+            scene_ = std::move(previous);
+            throw;
+        }
+        break;
+    }
+    }
+    overrides_ = std::move(overrides);
+    changes_.push_back(change);
+}
+
+void Session::replay(const std::vector<ParameterChange>& changes, const std::string& file) {
+    replay_.assign(changes.begin(), changes.end());
+    replay_file_ = file;
+    make_due_changes();
+}
+
+void Session::make_due_changes() {
+    while (!replay_.empty() && replay_.front().step <= steps()) {
+        const ParameterChange change = replay_.front();
+        replay_.pop_front();
+        const std::string where = replay_file_ + ":" + std::to_string(change.line) + ": ";
+        if (change.step < steps())
+            throw InputError(where + "step " + std::to_string(change.step) +
+                             " has passed: the run is at step " + std::to_string(steps()) +
+                             "; allowed: steps in the order the run makes them");
+        try {
+            if (change.reset)
+                reset();
+            else
+                set(change.key, change.value);
+        } catch (const InputError& error) {
+            throw InputError(where + error.what());
+        }
+    }
+}
+
+void Session::apply(const ParameterChange& change) {
+    if (change.reset)
+        rebuild();
+    else
+        set(change.key, change.value);
 }
 
 render::FrameInfo Session::frame_info() const {
@@ -322,6 +424,7 @@ RunSummary Session::summary() const {
 
 void Session::write_run_outputs(const std::filesystem::path& directory) const {
     hmps::write_run_outputs(directory, timeseries(), summary());
+    write_files(directory, {{"changes.jsonl", changes_jsonl(changes_)}});
 }
 
 std::string Session::vtk_text() const {
@@ -366,10 +469,19 @@ void Session::write_checkpoint() {
     const auto start = std::chrono::steady_clock::now();
     ArchiveWriter archive(checkpoint_format_version);
     add_identity(archive, checkpoint_identity_);
-    std::visit([&](const auto& run) { run.save(archive); }, run_);
+    save(archive);
     checkpoints_->write(steps(), time(), archive.bytes());
     checkpoint_seconds_ =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void Session::save(ArchiveWriter& archive) const {
+    archive.add("session.changes", changes_jsonl(changes_));
+    archive.add("session.replay", changes_jsonl({replay_.begin(), replay_.end()}));
+    archive.add("session.replay_file", replay_file_);
+    archive.add("session.step_limits",
+                std::span<const double>(std::vector<double>{dt_elastic_, dt_stable_}));
+    std::visit([&](const auto& run) { run.save(archive); }, run_);
 }
 
 void Session::restore(const ArchiveReader& checkpoint) {
@@ -377,6 +489,29 @@ void Session::restore(const ArchiveReader& checkpoint) {
     if (body != (solid() ? "solid" : "shell"))
         throw InputError(checkpoint.origin() + ": a checkpoint of a " + body +
                          " scene; allowed: a checkpoint of this scene");
+    // The model of a steered run is the scene's with its changes made: made again here, on
+    // the state at t = 0, which the checkpoint's state and records then replace.
+    const std::vector<ParameterChange> changes =
+        parse_changes(checkpoint.text("session.changes"), checkpoint.origin());
+    for (const ParameterChange& change : changes) {
+        try {
+            apply(change);
+        } catch (const InputError& error) {
+            throw InputError(checkpoint.origin() + ": the change of step " +
+                             std::to_string(change.step) + " cannot be made again: " +
+                             error.what());
+        }
+    }
+    changes_ = changes;
+    const std::vector<ParameterChange> pending =
+        parse_changes(checkpoint.text("session.replay"), checkpoint.origin());
+    replay_.assign(pending.begin(), pending.end());
+    replay_file_ = checkpoint.text("session.replay_file");
+    const std::vector<double> limits = checkpoint.f64("session.step_limits");
+    if (limits.size() != 2)
+        throw InputError(checkpoint.origin() + ": damaged checkpoint (session.step_limits)");
+    dt_elastic_ = limits[0];
+    dt_stable_ = limits[1];
     std::visit([&](auto& run) { run.restore(checkpoint); }, run_);
     failure_.clear();
 }

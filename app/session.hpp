@@ -9,6 +9,7 @@
 // checkpoints as it steps, restore one, and draw a saved run (checkpoint.hpp).
 #pragma once
 
+#include "changes_log.hpp"
 #include "checkpoint.hpp"
 #include "run.hpp"
 #include "scene.hpp"
@@ -19,6 +20,7 @@
 #include "render/offscreen_context.hpp"
 #include "render/renderer.hpp"
 
+#include <deque>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -53,7 +55,7 @@ class Session {
     long long steps() const;
     const RunSettings& settings() const { return record().settings(); }
     // Live changes between steps (the next step uses them): the step, output and check
-    // intervals and the energy limit of either run, and a shell run itself (Run::set_model
+    // intervals and the energy limit of either run, and a shell run itself (Run::change
     // for new loads, damping or contact on the same lattice). mutable_run() throws
     // std::logic_error for a [solid] scene.
     void set_settings(const RunSettings& settings);
@@ -83,13 +85,29 @@ class Session {
     const std::string& failure() const { return failure_; }
 
     // Rebuilds the run from the loaded scene: t = 0, the same state bit for bit, records
-    // cleared, paused.
+    // cleared, paused. Logged in changes() as a reset.
     void reset();
-    // Changes one scene key as `--set key=value` would, re-reading the scene file with the
-    // override; an invalid value throws InputError and changes nothing. render.* and camera.*
-    // keys take effect at the next frame without a reset; any other key rebuilds the run
-    // (reset()).
-    void set_parameter(const std::string& key, const std::string& value);
+    // The current value of a scene key ("damping.mass", "load[0].acceleration") as TOML text:
+    // the Scene field the key is bound to (parameters.hpp), else the value in the file with
+    // the overrides, else the registry default; "" for an absent key without a default.
+    // Throws InputError for an unknown key.
+    std::string get(const std::string& key) const;
+    // Changes one scene key as `--set key=value` would: validated by the scene reader, with
+    // its messages, on the file as read at the start (an invalid value throws InputError and
+    // changes nothing), then applied by the key's effect (`hmps keys`): display keys at the
+    // next frame; live keys at the next step, time and step going on (live_parameters.hpp);
+    // rebuild-keep-state keys by a new model on the same lattice with the state carried over;
+    // restart keys rebuild the run at t = 0. In a [solid] scene every key but the display
+    // keys restarts. Every change is logged in changes().
+    void set(const std::string& key, const std::string& value);
+    // The effect a change of the key has in this session.
+    Effect effect_of(const std::string& key) const;
+    // The changes made so far, in order, for changes.jsonl (changes_log.hpp).
+    const std::vector<ParameterChange>& changes() const { return changes_; }
+    // Makes the changes of a changes.jsonl again, each when the run reaches its step: the
+    // stepping methods stop there, make it, and go on. A change that cannot be made throws
+    // InputError naming file:line.
+    void replay(const std::vector<ParameterChange>& changes, const std::string& file);
     // The camera of the next frames, until a camera.* parameter derives it from the scene
     // file and the camera overrides again; other parameters keep it.
     void set_camera(const render::Camera& camera) { scene_.render.camera = camera; }
@@ -104,7 +122,7 @@ class Session {
     // Steps this session took since the last reset; fewer than steps() after a restore.
     long long steps_taken() const { return steps_taken_; }
     RunSummary summary() const;
-    // timeseries.csv and summary.json in the directory (see output.hpp).
+    // timeseries.csv, summary.json (see output.hpp) and changes.jsonl in the directory.
     void write_run_outputs(const std::filesystem::path& directory) const;
     // The current state as one VTK file: .vtp for a shell, .vtu for a solid (vtk_output.hpp);
     // the extension is the one to give VtkSeries.
@@ -121,8 +139,13 @@ class Session {
     // Wall seconds of the last checkpoint: assembling it, writing and syncing both files.
     double checkpoint_seconds() const { return checkpoint_seconds_; }
     CheckpointIdentity identity(double interval) const;
+    // The session's part of a checkpoint, after the identity: the changes made and those still
+    // to replay, the stable step's parts, and the run's state and records.
+    void save(ArchiveWriter& archive) const;
     // Replaces the state and the records by a checkpoint's of this scene (the caller checked
-    // require_same_scene()); InputError when it does not fit this model.
+    // require_same_scene()); the parameter changes made before the checkpoint are made again
+    // first, so the model, the step and the changes log are the steered run's. InputError
+    // when it does not fit this model.
     void restore(const ArchiveReader& checkpoint);
     // Draws a saved run: from now on, a step or advance to a later step first restores the
     // last of these checkpoints at or before it (when it is ahead of the current state), then
@@ -130,14 +153,21 @@ class Session {
     void draw_from(std::filesystem::path directory, std::vector<CheckpointEntry> saved);
 
   private:
-    // The run at t = 0; sets lattice_ and dt_stable_, which are declared before run_ for it.
+    // The run at t = 0; sets lattice_, dt_stable_ and dt_elastic_, which are declared before
+    // run_ for it.
     std::variant<Run, SolidRun> build_run();
-    // Steps to end_step through the checkpoint steps and from the saved states on the way;
-    // keeps a numerical failure in failure_.
+    // Steps to end_step through the checkpoint steps, the replayed changes' steps and from the
+    // saved states on the way; keeps a numerical failure in failure_.
     void advance_to_step(long long end_step);
     template <class Action> void guarded(Action action);
     void restore_saved_before(long long end_step);
     long long next_checkpoint_step() const;
+    // The run at t = 0 again, records cleared, paused.
+    void rebuild();
+    // Makes the replayed changes due at the current step.
+    void make_due_changes();
+    // A change of any effect but display, without logging it.
+    void apply(const ParameterChange& change);
     render::FrameInfo frame_info() const;
     const Timeseries& timeseries() const;
     const std::vector<Probe>& probes() const;
@@ -145,11 +175,16 @@ class Session {
     std::string scene_file_;
     std::vector<std::string> overrides_;
     std::optional<double> until_;
+    SceneSource source_; // the file as read at the start
     Scene scene_;
     RectangleLattice lattice_; // set by build_run()
     double dt_stable_ = 0.0;
+    double dt_elastic_ = 0.0; // the elastic part of dt_stable_, for live changes
     std::variant<Run, SolidRun> run_;
     std::optional<StaticResult> static_result_;
+    std::vector<ParameterChange> changes_;
+    std::deque<ParameterChange> replay_; // changes still to make again
+    std::string replay_file_;
     bool running_ = false;
     std::string failure_;
     double stepping_seconds_ = 0.0;

@@ -34,7 +34,9 @@ class SolidRun {
     double energy_error(const SolidEnergies& e) const { return record_.energy_error(terms(e)); }
 
     // Between two steps, as Run::set_settings.
-    void set_settings(const RunSettings& settings) { record_.set_settings(settings); }
+    void set_settings(const RunSettings& settings) {
+        record_.set_settings(settings, state_.step, state_.time);
+    }
 
     const SolidModel& model() const { return model_; }
     const SolidState& state() const { return state_; }

@@ -51,7 +51,7 @@ void check_one_line_error(const CommandResult& result) {
 std::string saved_bytes(const Session& session) {
     ArchiveWriter archive(checkpoint_format_version);
     add_identity(archive, session.identity(0.0));
-    std::visit([&](const auto& run) { run.save(archive); }, session.any_run());
+    session.save(archive);
     return archive.bytes();
 }
 
