@@ -266,7 +266,7 @@ TEST_CASE("hmps run --resume continues a checkpointed run to the same bits on 2 
     CHECK_THAT(physics.err, Contains("--set material.young=1e9") && Contains("render.*"));
 }
 
-TEST_CASE("--resume and --from refuse a directory without checkpoints and a damaged one",
+TEST_CASE("resuming or drawing from a directory without checkpoints or a damaged one is refused",
           "[checkpoint][cli][errors]") {
     ScratchDirectory directory;
     const CommandResult none = run_hmps({"run", "--resume", directory.file("nothing")});
