@@ -92,8 +92,6 @@ std::string frames_text(const RecordingStatistics& statistics, const std::string
            " frames/s)\n";
 }
 
-// `hmps run` of a scene with scene.static = true: dynamic relaxation to equilibrium instead of a
-// run in time; outputs as for a run, with the solve's statistics in the summary.
 // Why a static solve stopped short, and what to change.
 std::string static_failure(const StaticResult& result, const Scene& scene) {
     const bool newton = scene.static_linear || scene.static_method == StaticMethod::newton;
@@ -123,6 +121,9 @@ std::string static_failure(const StaticResult& result, const Scene& scene) {
            "; raise static.max_iterations or static.tolerance";
 }
 
+// `hmps run` of a scene with scene.static = true: a static solve (Newton by default, dynamic
+// relaxation or the linear response as the scene chooses) instead of a run in time; outputs as
+// for a run, with the solve's statistics in the summary.
 int execute_static(const CommandOptions& options, const Console& console, const Scene& scene) {
     if (options.until)
         throw InputError("--until: " + scene.file +

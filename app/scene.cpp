@@ -656,8 +656,8 @@ class SceneReader {
         if (scene.static_solve) {
             if (keys_.has("scene.duration"))
                 keys_.fail("scene.duration",
-                           "is not used by a static solve (scene.static = true): it relaxes "
-                           "until equilibrium, up to static.max_iterations steps",
+                           "is not used by a static solve (scene.static = true): it iterates "
+                           "to equilibrium, up to static.max_iterations iterations",
                            "no scene.duration with scene.static = true");
             scene.static_tolerance = keys_.number("static.tolerance");
             scene.static_max_iterations = keys_.integer("static.max_iterations");

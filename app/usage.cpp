@@ -60,8 +60,11 @@ const char* const run_outputs =
     "                   rotary inertia scaling and why, cost, energy error, a static\n"
     "                   solve's convergence (\"static\"), and per probe its master, final\n"
     "                   displacement, first peak and half period\n"
-    "A scene with scene.static = true is solved for static equilibrium by dynamic\n"
-    "relaxation (exit 3 when it does not converge within static.max_iterations).\n";
+    "A scene with scene.static = true is solved for static equilibrium: Newton's\n"
+    "method on the exact forces by default (static.method = \"newton\"), or dynamic\n"
+    "relaxation (static.method = \"relaxation\"), or the linear response\n"
+    "(static.linear = true); exit 3 when it does not converge within\n"
+    "static.max_iterations.\n";
 
 const char* const exit_codes =
     "Exit codes: 0 ok, 2 bad input, 3 numerical failure (outputs up to it still\n"

@@ -17,9 +17,9 @@ import numpy
 matplotlib.use("Agg")  # files only, no display
 import matplotlib.pyplot as plt  # noqa: E402
 
-KIRCHHOFF_HALF_PERIOD = 4.485  # s, FORMULATION.md §8: Kirchhoff plate strip
-RM_HALF_PERIOD = 4.822  # s, FORMULATION.md §8: converged Reissner-Mindlin value of this model
-SEED_FIRST_PEAK = 0.0151  # m, FORMULATION.md §8
+KIRCHHOFF_HALF_PERIOD = 4.485  # s, docs/formulation.md §8: Kirchhoff plate strip
+RM_HALF_PERIOD = 4.822  # s, docs/formulation.md §8: converged Reissner-Mindlin value of this model
+SEED_FIRST_PEAK = 0.0151  # m, docs/formulation.md §8
 MARKERS = {"0.9": "o", "0.5": "s", "0.25": "^"}
 COLOURS = {"small": "tab:blue", "finite": "tab:red"}
 # small and finite coincide at this amplitude: finite is drawn dashed with open markers on top.
@@ -239,7 +239,7 @@ def main():
               f"{fit['half_period_s_q0']:12.6f} {fit['half_period_s_p']:5.2f} {short[fit['half_period_s_method']]:2} "
               f"{fit['first_peak_m_q0']:9.6f} {fit['first_peak_m_p']:5.2f} {short[fit['first_peak_m_method']]:2} "
               f"{fit['energy_p']:8.2f}")
-    print(f"\nFor comparison: Kirchhoff plate strip {KIRCHHOFF_HALF_PERIOD} s, FORMULATION's converged "
+    print(f"\nFor comparison: Kirchhoff plate strip {KIRCHHOFF_HALF_PERIOD} s, docs/formulation.md's converged "
           f"Reissner-Mindlin {RM_HALF_PERIOD} s, seed first peak {SEED_FIRST_PEAK} m")
     missing = [f"{m} {s}" for (m, s), rs in series.items() if len(rs) < max(len(x) for x in series.values())]
     if missing:

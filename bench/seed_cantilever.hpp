@@ -1,4 +1,4 @@
-// The seed's cantilever plate (FORMULATION.md §8) as the benchmark programs build it: 10 m x
+// The seed's cantilever plate (docs/formulation.md §8) as the benchmark programs build it: 10 m x
 // 10 m, h = 2 m, E = 1e6 Pa, nu = 0.4, rho = 1000 kg/m^3, the small-rotation model, clamped
 // along x = 0. Only engine API that every engine version has, so bench/feature_cost can build
 // bench/engine_step.cpp against an old engine too.

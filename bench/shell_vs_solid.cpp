@@ -1,8 +1,8 @@
-// Shell against 3-D solid on the seed's cantilever plate (FORMULATION.md §8, issue 5): wall time
-// to reach 1 % and 0.1 % error in the first half period. Each model is swept over its spacing,
-// its own converged half period is Richardson-extrapolated from its three finest runs, and the
-// time to an error is interpolated in log-log between the runs that bracket it (or
-// extrapolated along the line through the nearest two, and then marked so). One thread.
+// Shell against 3-D solid on the seed's cantilever plate (docs/formulation.md §8, issue 5):
+// wall time to reach 1 % and 0.1 % error in the first half period. Each model is swept over its
+// spacing, its own converged half period is Richardson-extrapolated from its three finest runs, and
+// the time to an error is interpolated in log-log between the runs that bracket it (or extrapolated
+// along the line through the nearest two, and then marked so). One thread.
 //
 // Usage: nice ./build/hmps_shell_vs_solid [--quick] [csv path]
 //        (default csv: bench/results/shell_vs_solid.csv, with --quick out/shell_vs_solid_quick.csv,

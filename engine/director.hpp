@@ -1,4 +1,4 @@
-// Director kinematics of FORMULATION.md §5, per master. Internal to the engine; inline
+// Director kinematics of docs/formulation.md §5, per master. Internal to the engine; inline
 // because the integrator calls these once per master per step.
 #pragma once
 

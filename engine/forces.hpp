@@ -1,4 +1,4 @@
-// Potential energy U = sum_s a_s W_s and its exact gradients (FORMULATION.md §3-4).
+// Potential energy U = sum_s a_s W_s and its exact gradients (docs/formulation.md §3-4).
 #pragma once
 
 #include "state.hpp"

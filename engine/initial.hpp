@@ -16,7 +16,7 @@ void set_uniform_velocity(const Model& model, State& state, const double velocit
 void set_rigid_spin(const Model& model, State& state, const double omega[3],
                     const double center[3]);
 
-// f(x)/f(L) of the first Euler-Bernoulli cantilever mode (kL = 1.875104, FORMULATION.md §8),
+// f(x)/f(L) of the first Euler-Bernoulli cantilever mode (kL = 1.875104, docs/formulation.md §8),
 // x from the clamp: 0 there, 1 at the tip.
 double cantilever_mode_shape(double x, double length);
 

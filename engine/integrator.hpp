@@ -1,4 +1,4 @@
-// Kick-drift-kick leapfrog for positions and directors (FORMULATION.md §5-6).
+// Kick-drift-kick leapfrog for positions and directors (docs/formulation.md §5-6).
 #pragma once
 
 #include "stability.hpp"

@@ -1,6 +1,6 @@
 // The hot loops shared by compute_forces() and step(): a pass over slaves that evaluates
 // strains, energy and the stress-like derivatives, and a pass over masters that gathers
-// them into forces in a fixed order (FORMULATION.md §3-4). Internal to the engine.
+// them into forces in a fixed order (docs/formulation.md §3-4). Internal to the engine.
 #pragma once
 
 #include "director.hpp"

@@ -17,7 +17,7 @@ namespace hmps {
 
 namespace {
 
-constexpr double shear_correction = 5.0 / 6.0; // k_s of FORMULATION.md §4
+constexpr double shear_correction = 5.0 / 6.0; // k_s of docs/formulation.md §4
 
 void check_settings(const ShellGeometry& geometry, const ModelSettings& s) {
     const auto fail = [](const std::string& what) { throw std::invalid_argument(what); };

@@ -14,7 +14,7 @@
 
 namespace hmps {
 
-enum class Rotations { small, finite }; // FORMULATION.md §5
+enum class Rotations { small, finite }; // docs/formulation.md §5
 enum class Support : unsigned char { free, pin, clamp };
 
 struct Material {
@@ -27,7 +27,7 @@ struct ModelSettings {
     double thickness = 0.0; // m
     Material material;
     Rotations rotations = Rotations::small;
-    // I' = rho A max(h^3/12, h dx^2/12) (FORMULATION.md §6) instead of rho A h^3/12.
+    // I' = rho A max(h^3/12, h dx^2/12) (docs/formulation.md §6) instead of rho A h^3/12.
     bool rotary_inertia_scaling = false;
     // Shear stiffness for the director checkerboard the stencil means cannot see (kernel.hpp,
     // director_hourglass): needed when h < dx, where bending alone leaves it nearly free.
@@ -52,7 +52,7 @@ struct Model {
     bool director_hourglass = false;
     double small_rotation_bound = 0.3;
 
-    // Stiffness per unit reference area (FORMULATION.md §4).
+    // Stiffness per unit reference area (docs/formulation.md §4).
     double membrane_stiffness = 0.0; // E h / (1 - nu^2)
     double shear_stiffness = 0.0;    // k_s G h
     double bending_stiffness = 0.0;  // E h^3 / (12 (1 - nu^2))
@@ -63,7 +63,7 @@ struct Model {
     std::vector<double> inverse_mass, inverse_rotary_inertia; // 1 per master, 0 where fixed
     std::vector<Support> support;                             // 1 per master
 
-    // Slaves at bond midpoints (FORMULATION.md §2-3). Stencil entries in CSR form.
+    // Slaves at bond midpoints (docs/formulation.md §2-3). Stencil entries in CSR form.
     std::vector<int> stencil_offset;    // slaves + 1
     std::vector<int> stencil_master;    // per entry
     std::vector<double> stencil_weight; // 2 per entry: B_j = A^-1 X_j

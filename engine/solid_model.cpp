@@ -96,9 +96,10 @@ SolidModel build_solid_model(const SolidSpec& spec) {
 
     // One slave per bond, bonds along x, then y, then z, each family in master order. The
     // stencil: the bond's two ends and their lattice neighbours across the bond (4 each,
-    // fewer on the boundary), the 3-D analogue of the shell's bond stencil (FORMULATION.md §2).
-    // Its point reflection swaps the two ends, to which a checkerboard gives opposite signs, so
-    // the gradient sees the checkerboard: no hourglass modes (6 zero modes on a free block).
+    // fewer on the boundary), the 3-D analogue of the shell's bond stencil
+    // (docs/formulation.md §2). Its point reflection swaps the two ends, to which a checkerboard
+    // gives opposite signs, so the gradient sees the checkerboard: no hourglass modes (6 zero modes
+    // on a free block).
     m.stencil_offset.push_back(0);
     for (int axis = 0; axis < 3; ++axis) {
         const int across[2] = {(axis + 1) % 3, (axis + 2) % 3};

@@ -1,5 +1,5 @@
 // The SolidState of a SolidModel, its exact forces and the kick-drift-kick leapfrog
-// (FORMULATION.md §6) for the 3-D particle solid. St.Venant-Kirchhoff energy per slave:
+// (docs/formulation.md §6) for the 3-D particle solid. St.Venant-Kirchhoff energy per slave:
 // W = lambda/2 (tr E)^2 + mu E:E, E = (F^T F - I)/2, U = sum_s V_s W_s, and
 // f_j = -dU/dx_j = -sum_s V_s P_s B_j with P = F S, S = lambda tr(E) I + 2 mu E.
 #pragma once

@@ -1,5 +1,5 @@
 // The seed's validation case through the user's path: `hmps run scenes/cantilever.toml`
-// with --set overrides, judged on summary.json against FORMULATION.md §8.
+// with --set overrides, judged on summary.json against docs/formulation.md §8.
 #include "app_test_support.hpp"
 
 #include <cmath>
@@ -25,7 +25,8 @@ Json run_cantilever(const std::vector<std::string>& overrides) {
 
 TEST_CASE("cantilever half period and first peak match the converged model",
           "[cantilever][validation]") {
-    // FORMULATION.md §8: half periods 4.848 s and 4.832 s at dx = 1 and 0.5 m, tip peak 0.0151 m.
+    // docs/formulation.md §8: half periods 4.848 s and 4.832 s at dx = 1 and 0.5 m, tip peak
+    // 0.0151 m.
     const struct {
         const char* spacing;
         double half_period;

@@ -1,5 +1,5 @@
 // Forces are the exact gradient of U; the stencil has only the physical zero modes; the
-// membrane strain passes the patch test; U is objective (FORMULATION.md §2-4).
+// membrane strain passes the patch test; U is objective (docs/formulation.md §2-4).
 #include "physics_support.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,5 +1,5 @@
 // Kick-drift-kick leapfrog: conservation, second order in dt, the stable step, and results
-// independent of the thread count (FORMULATION.md §5-6).
+// independent of the thread count (docs/formulation.md §5-6).
 #include "physics_support.hpp"
 
 #include <catch2/catch.hpp>

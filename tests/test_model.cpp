@@ -1,5 +1,5 @@
 // Model construction: tributary masses and areas, bond-midpoint stencils and their
-// least-squares weights, supports and settings checks (FORMULATION.md §2-4, §6).
+// least-squares weights, supports and settings checks (docs/formulation.md §2-4, §6).
 #include "physics_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -116,7 +116,7 @@ TEST_CASE("rotary-inertia scaling raises thin-shell inertia to rho A h dx^2/12",
     CHECK(scaled.rotary_inertia_scaled);
     CHECK(scaled.rotary_inertia[20] / plain.rotary_inertia[20] ==
           Approx(0.125 * 0.125 / (0.01 * 0.01)));
-    // The step is restored to about dx/c (FORMULATION.md §6 quotes 1.1; the scaled inertia
+    // The step is restored to about dx/c (docs/formulation.md §6 quotes 1.1; the scaled inertia
     // behaves like h = dx, where the two limits couple: 1.03 measured at nu = 0.3), and it
     // is still 2/omega_max.
     const double c = std::sqrt(1e6 / (1000 * (1 - 0.09)));

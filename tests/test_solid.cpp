@@ -289,7 +289,7 @@ TEST_CASE("solid steps are bit-identical on 1 and 2 threads", "[solid][threads]"
 }
 
 TEST_CASE("solid cantilever plate: first half period against plate theory", "[solid]") {
-    // The seed's plate (FORMULATION.md §8) with 4 layers of masters through h = 2 m
+    // The seed's plate (docs/formulation.md §8) with 4 layers of masters through h = 2 m
     // (dx = 0.667 m, 16 x 16 x 4 masters), started in the first Euler-Bernoulli mode.
     SolidSpec spec;
     spec.size[0] = spec.size[1] = 10.0;
