@@ -31,6 +31,20 @@ list(REMOVE_ITEM APP_SOURCES ${CMAKE_SOURCE_DIR}/app/main.cpp)
 add_library(hmps_app STATIC ${APP_SOURCES})
 target_link_libraries(hmps_app PUBLIC hmps_engine tomlplusplus::tomlplusplus)
 
+# The version and git commit that `hmps --version` and summary.json report (app/version.hpp).
+# The hmps_version target runs cmake/version.cmake at every build, which rewrites the generated
+# source only when `git describe --always --dirty` changes: a new HEAD or an edited tree relinks
+# hmps without a reconfigure, an unchanged one recompiles nothing.
+set(HMPS_VERSION "0.11.0")
+set(HMPS_VERSION_SOURCE ${CMAKE_BINARY_DIR}/generated/version.cpp)
+add_custom_target(hmps_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DVERSION=${HMPS_VERSION}
+          -DOUTPUT=${HMPS_VERSION_SOURCE} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${HMPS_VERSION_SOURCE}
+  COMMENT "Reading the git commit for hmps --version")
+target_sources(hmps_app PRIVATE ${HMPS_VERSION_SOURCE})
+add_dependencies(hmps_app hmps_version)
+
 add_executable(hmps app/main.cpp)
 target_link_libraries(hmps PRIVATE hmps_app)
 

@@ -6,6 +6,7 @@
 #include "number_format.hpp"
 #include "parameters.hpp"
 #include "usage.hpp"
+#include "version.hpp"
 
 #include "render/offscreen_context.hpp"
 
@@ -293,7 +294,7 @@ Command parse_command(CommandKind kind, const std::vector<std::string>& argument
     return command;
 }
 
-const std::string commands = "run, render, record, snapshot, keys, --help";
+const std::string commands = "run, render, record, snapshot, keys, --help, --version";
 
 } // namespace
 
@@ -301,6 +302,14 @@ Command parse_command_line(const std::vector<std::string>& arguments) {
     if (arguments.empty()) throw InputError("missing command; allowed: " + commands);
     const std::string& first = arguments[0];
     if (first == "--help" || first == "-h" || first == "help") return Command{};
+    if (first == "--version" || first == "version") {
+        if (arguments.size() > 1)
+            throw InputError(first + ": unexpected argument \"" + arguments[1] +
+                             "\"; allowed: no arguments");
+        Command command;
+        command.kind = CommandKind::version;
+        return command;
+    }
     if (first == "keys") {
         if (arguments.size() > 1)
             throw InputError("keys: unexpected argument \"" + arguments[1] +
@@ -321,6 +330,10 @@ int run_command_line(const std::vector<std::string>& arguments, std::ostream& ou
         const Command command = parse_command_line(arguments);
         if (command.kind == CommandKind::help) {
             out << usage_text();
+            return exit_ok;
+        }
+        if (command.kind == CommandKind::version) {
+            out << version_line() << "\n";
             return exit_ok;
         }
         if (command.kind == CommandKind::keys) {

@@ -1,5 +1,5 @@
 // The command line: `hmps run|render|record|snapshot SCENE [options]`, `hmps keys`,
-// `hmps --help`, `hmps COMMAND --help`.
+// `hmps --help`, `hmps COMMAND --help`, `hmps --version`.
 #pragma once
 
 #include <optional>
@@ -32,7 +32,7 @@ struct CommandOptions {
     std::optional<double> time;         // snapshot: s, >= 0
 };
 
-enum class CommandKind { help, keys, run, render, record, snapshot };
+enum class CommandKind { help, keys, run, render, record, snapshot, version };
 struct Command {
     CommandKind kind = CommandKind::help;
     bool help = false; // `hmps COMMAND --help`

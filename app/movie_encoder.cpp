@@ -13,6 +13,7 @@
 #include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <utility>
 #include <vector>
 
 extern char** environ;
@@ -63,9 +64,26 @@ std::vector<std::string> ffmpeg_arguments(const std::string& program, MovieForma
         "-r",        format_number(fps, "%.17g"),
         "-i",        "-"};
     if (format == MovieFormat::mp4) {
-        for (const char* argument : {"-c:v", "libx264", "-pix_fmt", "yuv420p", "-preset",
-                                     "veryfast", "-crf", "20", "-f", "mp4"})
-            arguments.emplace_back(argument);
+        // The frames are sRGB, so the movie is BT.709: converted with its matrix to limited
+        // range, and tagged so (without tags players guess, and ffmpeg's default conversion
+        // is BT.601, which shifts colours). +faststart puts the index (moov) before the data,
+        // so a browser starts playing before the whole file has arrived.
+        constexpr std::pair<const char*, const char*> mp4_options[] = {
+            {"-vf", "scale=out_color_matrix=bt709:out_range=tv,format=yuv420p"},
+            {"-c:v", "libx264"},
+            {"-pix_fmt", "yuv420p"},
+            {"-preset", "veryfast"},
+            {"-crf", "20"},
+            {"-colorspace", "bt709"},
+            {"-color_primaries", "bt709"},
+            {"-color_trc", "bt709"},
+            {"-color_range", "tv"},
+            {"-movflags", "+faststart"},
+            {"-f", "mp4"}};
+        for (const auto& [option, value] : mp4_options) {
+            arguments.emplace_back(option);
+            arguments.emplace_back(value);
+        }
     } else {
         // One pass: the palette is made from every frame, then applied to every frame.
         for (const char* argument :

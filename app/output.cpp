@@ -3,6 +3,7 @@
 #include "errors.hpp"
 #include "json_writer.hpp"
 #include "number_format.hpp"
+#include "version.hpp"
 
 #include <cerrno>
 #include <cstdio>
@@ -32,6 +33,8 @@ std::string summary_json(const RunSummary& s) {
     JsonWriter json;
     json.begin_object();
     json.key("scene").value(s.scene);
+    json.key("version").value(build_version());
+    json.key("commit").value(build_commit());
     json.key("status").value(s.ok ? "ok" : "failed");
     json.key("message").value(s.message);
     json.key("masters").value(s.masters);

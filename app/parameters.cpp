@@ -541,8 +541,9 @@ const KeySpec scene_keys[] = {
      .kind = ValueKind::range,
      .presence = Presence::defaulted,
      .default_value = "\"auto\"",
-     .description = "Colour-map range in the field's unit: `\"auto\"` follows each frame's "
-                    "extremes, `[min, max]` is fixed (a movie then does not flicker)."},
+     .description = "Colour-map range in the field's unit: `\"auto\"` spans every frame drawn "
+                    "so far (it only widens, so a movie does not flicker), `[min, max]` is "
+                    "fixed."},
     {.path = "render.director_length",
      .unit = "m",
      .presence = Presence::defaulted,

@@ -177,6 +177,7 @@ std::string usage_text() {
            "                                 one picture of the state at time T\n"
            "  hmps keys                      print every scene key as a Markdown table\n"
            "  hmps --help                    this text; `hmps COMMAND --help` for each command\n"
+           "  hmps --version                 the version and the git commit it was built from\n"
            "\n"
            "run, render and record take --vtk DIR for VTK files (ParaView) of the shell\n"
            "or the solid block.\n"

@@ -35,9 +35,30 @@ void plot(const char* id, const char* label, const std::vector<float>& values, c
                      FLT_MAX, ImVec2(width, height));
 }
 
+// The compact panel's lines: the scene, then time and step, then the energy error.
+void draw_compact(const FrameInfo& info, double displacement_scale) {
+    ImGui::TextUnformatted(info.scene.empty() ? "hmps" : info.scene.c_str());
+    char line[96];
+    std::snprintf(line, sizeof line, "t = %.3f s  step %lld", info.time, info.step);
+    ImGui::TextUnformatted(line);
+    if (displacement_scale != 1.0)
+        std::snprintf(line, sizeof line, "error %.1e  drawn x %g", info.energy_error,
+                      displacement_scale);
+    else
+        std::snprintf(line, sizeof line, "energy error %.1e", info.energy_error);
+    ImGui::TextUnformatted(line);
+}
+
 } // namespace
 
-float draw_overlay(const FrameInfo& info, float text_height, double displacement_scale) {
+OverlayLayout overlay_layout(int frame_height, float text_height) {
+    return full_panel_lines * text_height <= 0.75f * static_cast<float>(frame_height)
+               ? OverlayLayout::full
+               : OverlayLayout::compact;
+}
+
+float draw_overlay(const FrameInfo& info, OverlayLayout layout, float text_height,
+                   double displacement_scale) {
     const float t = text_height;
     ImGui::SetNextWindowPos(ImVec2(0.8f * t, 0.8f * t));
     const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoInputs |
@@ -49,6 +70,11 @@ float draw_overlay(const FrameInfo& info, float text_height, double displacement
         return 0.0f;
     }
     const float right = ImGui::GetWindowPos().x + ImGui::GetWindowSize().x;
+    if (layout == OverlayLayout::compact) {
+        draw_compact(info, displacement_scale);
+        ImGui::End();
+        return right;
+    }
     ImGui::TextUnformatted(info.scene.empty() ? "hmps" : info.scene.c_str());
     char line[96];
     std::snprintf(line, sizeof line, "t = %.4f s    step %lld    %.0f steps/s", info.time,

@@ -2,6 +2,7 @@
 
 #include "camera_math.hpp"
 #include "colour_bar.hpp"
+#include "colour_range.hpp"
 #include "director_lines.hpp"
 #include "gl.hpp"
 #include "ground_grid.hpp"
@@ -140,7 +141,7 @@ struct Renderer::Impl {
         glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
     }
 
-    void colour_range(const DrawOptions& options, double& lo, double& hi) const;
+    void colour_range(const DrawOptions& options, double time, double& lo, double& hi);
     const State& displayed(const Model& model, const State& state, double scale);
     FrameBand lay_out_text(const DrawOptions& options, const FrameInfo* info, double lo, double hi);
     void build_sprites(const Model& model, const State& state, const DrawOptions& options,
@@ -169,6 +170,7 @@ struct Renderer::Impl {
     ImguiLayer imgui;
     // Reused from frame to frame.
     std::vector<double> field_values;
+    WideningRange automatic_range;
     State exaggerated; // positions and directors only, for displacement_scale != 1
     SolidSurface solid_surface;
     std::vector<double> solid_exaggerated; // the solid's positions for displacement_scale != 1
@@ -178,19 +180,16 @@ struct Renderer::Impl {
     bool overlay_laid_out = false;
 };
 
-void Renderer::Impl::colour_range(const DrawOptions& options, double& lo, double& hi) const {
+void Renderer::Impl::colour_range(const DrawOptions& options, double time, double& lo, double& hi) {
     if (!options.automatic_range) {
         lo = options.range_min, hi = options.range_max;
+        automatic_range.restart();
         return;
     }
-    lo = hi = 0;
-    bool first = true;
-    for (const double v : field_values) {
-        if (!std::isfinite(v)) continue;
-        lo = first ? v : std::min(lo, v);
-        hi = first ? v : std::max(hi, v);
-        first = false;
-    }
+    const ValueRange range = options.range_only_widens
+                                 ? automatic_range.update(*options.colour_field, time, field_values)
+                                 : finite_extremes(field_values);
+    lo = range.lo, hi = range.hi;
 }
 
 // The state as drawn: X + s (r - X) and normalize(D + s (d - D)).
@@ -230,8 +229,9 @@ FrameBand Renderer::Impl::lay_out_text(const DrawOptions& options, const FrameIn
                                          imgui.text_height(), light) /
                          width;
         if (panel)
-            band.left =
-                draw_overlay(*info, imgui.text_height(), options.displacement_scale) / width;
+            band.left = draw_overlay(*info, overlay_layout(height, imgui.text_height()),
+                                     imgui.text_height(), options.displacement_scale) /
+                        width;
     };
     // ImGui sizes a new panel from its first frame and only shows it from the second.
     if (panel && !overlay_laid_out) {
@@ -312,7 +312,8 @@ void Renderer::Impl::draw_scene(const Model& model, const State& state, const Dr
     for (const Obstacle& obstacle : model.contact.obstacles)
         if (obstacle.kind == ObstacleKind::plane) planes.push_back(ground_on(obstacle, framing));
     if (options.obstacles && !model.contact.obstacles.empty())
-        obstacles.draw(model.contact.obstacles, depth_push(model.contact.obstacles, longest_edge(model)), planes,
+        obstacles.draw(model.contact.obstacles,
+                       depth_push(model.contact.obstacles, longest_edge(model)), planes,
                        options.obstacle_colour, background, transform.eye, view);
 
     // Pixel sizes are tuned on 720-line frames and scale with the height.
@@ -449,7 +450,7 @@ void Renderer::draw(const Model& model, const State& state, const DrawOptions& o
     double lo = 0, hi = 0;
     if (options.colour_field) {
         master_field(model, state, *options.colour_field, m.field_values);
-        m.colour_range(options, lo, hi);
+        m.colour_range(options, state.time, lo, hi);
     }
     // The text goes first: the colour bar's and the panel's widths decide where the camera
     // frames the shell.
@@ -482,7 +483,7 @@ void Renderer::draw(const SolidModel& model, const SolidState& state, const Draw
     double lo = 0, hi = 0;
     if (options.colour_field) {
         solid_master_field(model, state, *options.colour_field, m.field_values);
-        m.colour_range(options, lo, hi);
+        m.colour_range(options, state.time, lo, hi);
     }
     const bool text = (options.colour_bar && options.colour_field) || (options.overlay && overlay);
     const FrameBand band = text ? m.lay_out_text(options, overlay, lo, hi) : FrameBand{};

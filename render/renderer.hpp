@@ -52,6 +52,10 @@ struct DrawOptions {
     bool overlay = true;               // Dear ImGui panel (needs a FrameInfo)
     std::optional<Field> colour_field; // none: plain surface colour
     bool automatic_range = true; // else [range_min, range_max]; a fixed range does not flicker
+    // An automatic range spans every frame this renderer drew since the field changed or the
+    // time went back, so it only widens and a movie's colours do not rescale every frame
+    // (colour_range.hpp); false: each frame's own extremes.
+    bool range_only_widens = true;
     double range_min = 0.0, range_max = 1.0;
     double director_length = 0.0; // m; 0 = half the spacing of the drawn directors
     // Drawn displacements and director rotations are this many times the real ones, so a
