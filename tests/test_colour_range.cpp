@@ -101,12 +101,12 @@ int yellow_pixels(Renderer& renderer, const Model& model, double curvature, doub
 TEST_CASE("a swing that dies down keeps the colours of the wide range", "[render][colour-range]") {
     const Model model = test::render_cantilever_model();
     Renderer renderer(test::shared_render_context(), 320, 180);
-    // Frame 1 bends the tip up 10 m, frame 2 (later) only 3 m.
-    REQUIRE(yellow_pixels(renderer, model, 0.1, 1.0, true) > 100);
-    // The range still reaches 10 m: the 3 m tip stays far below the top of the map.
-    CHECK(yellow_pixels(renderer, model, 0.03, 2.0, true) == 0);
+    // Frame 1 bends the tip up 2.5 m, frame 2 (later) only 0.8 m.
+    REQUIRE(yellow_pixels(renderer, model, 0.025, 1.0, true) > 100);
+    // The range still reaches 2.5 m: the 0.8 m tip stays far below the top of the map.
+    CHECK(yellow_pixels(renderer, model, 0.008, 2.0, true) == 0);
     // Rescaled to each frame, the smaller bend lights the tip up in full colour again.
-    CHECK(yellow_pixels(renderer, model, 0.03, 3.0, false) > 100);
+    CHECK(yellow_pixels(renderer, model, 0.008, 3.0, false) > 100);
     // And a run started again from t = 0 begins a new range.
-    CHECK(yellow_pixels(renderer, model, 0.03, 0.0, true) > 100);
+    CHECK(yellow_pixels(renderer, model, 0.008, 0.0, true) > 100);
 }
