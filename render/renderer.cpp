@@ -177,7 +177,6 @@ struct Renderer::Impl {
     std::vector<Sprite> master_sprites, marker_sprites, slave_sprites;
     std::vector<GroundPlane> planes; // of the plane obstacles
     std::vector<std::uint8_t> staging;
-    bool overlay_laid_out = false;
 };
 
 void Renderer::Impl::colour_range(const DrawOptions& options, double time, double& lo, double& hi) {
@@ -233,11 +232,13 @@ FrameBand Renderer::Impl::lay_out_text(const DrawOptions& options, const FrameIn
                                      imgui.text_height(), options.displacement_scale) /
                         width;
     };
-    // ImGui sizes a new panel from its first frame and only shows it from the second.
-    if (panel && !overlay_laid_out) {
+    // ImGui sizes a panel from the content of the frame before (and shows a new one only from
+    // its second frame), so every frame is laid out twice: the panel then fits this frame's
+    // text, where a time or step that just gained a digit would be clipped. The extra pass
+    // builds a few hundred vertices and draws nothing.
+    if (panel) {
         lay_out();
         imgui.discard_frame();
-        overlay_laid_out = true;
     }
     lay_out();
     // In a frame too small for its text, the text covers the shell rather than squeezing it

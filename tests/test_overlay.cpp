@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <utility>
 
 using namespace hmps;
 using namespace hmps::render;
@@ -40,17 +41,20 @@ struct PanelBox {
     int x1 = -1, y1 = -1; // right and bottom edges of the changed pixels
 };
 
-// Only the overlay is drawn, over the plain background: every other pixel is the panel's.
-PanelBox panel_box(int width, int height) {
+// A frame with only the overlay, over the plain background: every other pixel is the panel's.
+Image overlay_only(Renderer& renderer, const FrameInfo& info) {
     const Model model = test::render_cantilever_model();
     const State state = make_rest_state(model);
-    Renderer renderer(test::shared_render_context(), width, height);
     DrawOptions options;
     options.surface = options.directors = options.ground = options.markers = false;
     options.colour_bar = false;
     options.background = background;
-    const FrameInfo info = busy_info();
-    const Image image = renderer.draw(model, state, options, Camera{}, &info);
+    return renderer.draw(model, state, options, Camera{}, &info);
+}
+
+PanelBox panel_box(int width, int height) {
+    Renderer renderer(test::shared_render_context(), width, height);
+    const Image image = overlay_only(renderer, busy_info());
     PanelBox box;
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x)
@@ -90,4 +94,21 @@ TEST_CASE("a 720-line frame gets the full panel with its plots", "[render][overl
     CHECK(large.y1 > 720 / 2);
     CHECK(large.y1 < 720);
     CHECK(large.x1 < 1280 / 3);
+}
+
+TEST_CASE("the panel fits the text of the frame it is drawn in", "[render][overlay]") {
+    // A time and step that gain digits from one frame to the next, as in a movie.
+    FrameInfo before = busy_info(), after = busy_info();
+    before.time = 9.99, before.step = 999;
+    after.time = 10.01, after.step = 1000001;
+    for (const auto& [width, height] : {std::pair{480, 270}, std::pair{1280, 720}}) {
+        Renderer movie(test::shared_render_context(), width, height);
+        overlay_only(movie, before);
+        const Image next = overlay_only(movie, after);
+        Renderer fresh(test::shared_render_context(), width, height);
+        INFO(width << "x" << height);
+        // Compared outside CHECK, which would print both images' bytes on a failure.
+        const bool same_frame = next.rgb == overlay_only(fresh, after).rgb;
+        CHECK(same_frame);
+    }
 }

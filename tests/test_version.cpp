@@ -27,23 +27,39 @@ bool git_checkout() {
     return std::system(command.c_str()) == 0;
 }
 
+// The version and the commit `hmps --version` prints (the executable's own, which a build
+// of the hmps target alone may have made later than this test program).
+struct Printed {
+    std::string version, commit;
+};
+
+Printed printed_version() {
+    const CommandResult result = run_hmps({"--version"});
+    REQUIRE(result.exit_code == 0);
+    const std::regex format(R"(hmps (\d+\.\d+\.\d+) \(commit ([0-9A-Za-z._-]+)\)\n)");
+    std::smatch parts;
+    INFO(result.out);
+    REQUIRE(std::regex_match(result.out, parts, format));
+    return {parts[1], parts[2]};
+}
+
 } // namespace
 
 TEST_CASE("hmps --version prints the version and the commit on one line", "[cli][version]") {
     const CommandResult result = run_hmps({"--version"});
     CHECK(result.exit_code == 0);
     CHECK(result.err.empty());
-    CHECK(result.out == version_line() + "\n");
-    const std::regex format(R"(hmps \d+\.\d+\.\d+ \(commit ([0-9A-Za-z._-]+)\)\n)");
-    std::smatch parts;
-    REQUIRE(std::regex_match(result.out, parts, format));
-    CHECK(parts[1] == std::string(build_commit()));
+    const Printed printed = printed_version();
+    CHECK(printed.version == std::string(build_version()));
     CHECK(run_hmps({"version"}).out == result.out);
+    // The same line from the library the tests link.
+    CHECK(version_line() ==
+          "hmps " + std::string(build_version()) + " (commit " + std::string(build_commit()) + ")");
 }
 
 TEST_CASE("the embedded commit is the source tree's, or unknown outside a checkout",
           "[cli][version]") {
-    const std::string commit(build_commit());
+    const std::string commit = printed_version().commit;
     if (!git_checkout()) {
         CHECK(commit == "unknown");
         return;
@@ -68,6 +84,7 @@ TEST_CASE("summary.json carries the version and the commit", "[cli][version]") {
                                            "--until", "0.1", "--out", out.file("run"), "--quiet"});
     REQUIRE(result.exit_code == 0);
     const Json summary = parse_json(read_text(out.file("run/summary.json")));
-    CHECK(summary["version"].string == std::string(build_version()));
-    CHECK(summary["commit"].string == std::string(build_commit()));
+    const Printed printed = printed_version();
+    CHECK(summary["version"].string == printed.version);
+    CHECK(summary["commit"].string == printed.commit);
 }
