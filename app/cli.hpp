@@ -1,5 +1,10 @@
+<<<<<<< HEAD
 // The command line: `hmps run|render|record|snapshot SCENE [options]`, `hmps keys [PATTERN]`,
 // `hmps --help`, `hmps COMMAND --help`.
+=======
+// The command line: `hmps run|render|record|snapshot SCENE [options]`, `hmps keys`,
+// `hmps --help`, `hmps COMMAND --help`, `hmps --version`.
+>>>>>>> wt-docs
 #pragma once
 
 #include <optional>
@@ -38,7 +43,7 @@ struct CommandOptions {
     std::string key_pattern;            // keys: PATTERN, empty for every key
 };
 
-enum class CommandKind { help, keys, run, render, record, snapshot };
+enum class CommandKind { help, keys, run, render, record, snapshot, version };
 struct Command {
     CommandKind kind = CommandKind::help;
     bool help = false; // `hmps COMMAND --help`

@@ -65,8 +65,11 @@ const char* const run_outputs =
     "                   rotary inertia scaling and why, cost, energy error, a static\n"
     "                   solve's convergence (\"static\"), and per probe its master, final\n"
     "                   displacement, first peak and half period\n"
-    "A scene with scene.static = true is solved for static equilibrium by dynamic\n"
-    "relaxation (exit 3 when it does not converge within static.max_iterations).\n";
+    "A scene with scene.static = true is solved for static equilibrium: Newton's\n"
+    "method on the exact forces by default (static.method = \"newton\"), or dynamic\n"
+    "relaxation (static.method = \"relaxation\"), or the linear response\n"
+    "(static.linear = true); exit 3 when it does not converge within\n"
+    "static.max_iterations.\n";
 
 const char* const checkpoint_options =
     "  --checkpoint-interval T  also save the whole run every T simulated seconds\n"
@@ -168,8 +171,8 @@ std::string record_usage() {
                        "                  [--threads N] [--quiet]\n"
                        "\n"
                        "Simulates the scene and records a movie, piping raw frames to ffmpeg\n"
-                       "(no frame is written to disk): .mp4 is H.264 (libx264, yuv420p, crf 20,\n"
-                       "preset veryfast) and needs an even width and height; .gif gets a palette\n"
+                       "(no frame is written to disk): .mp4 is H.264 (libx264, yuv420p BT.709,\n"
+                       "crf 20, +faststart), needs an even width and height; .gif gets a palette\n"
                        "made from the whole movie, so ffmpeg holds every frame until the end\n"
                        "(W x H x 3 bytes a frame: 20 s at 1280x720 is 1.7 GB; keep GIFs small,\n"
                        "e.g. --size 480x270). The movie is written to FILE.tmp and renamed\n"
@@ -225,6 +228,7 @@ std::string usage_text() {
            "                                 one picture of the state at time T\n"
            "  hmps keys [PATTERN]            print the scene keys as Markdown tables\n"
            "  hmps --help                    this text; `hmps COMMAND --help` for each command\n"
+           "  hmps --version                 the version and the git commit it was built from\n"
            "\n"
            "run, render and record take --vtk DIR for VTK files (ParaView) of the shell\n"
            "or the solid block.\n"
