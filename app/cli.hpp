@@ -1,10 +1,5 @@
-<<<<<<< HEAD
 // The command line: `hmps run|render|record|snapshot SCENE [options]`, `hmps keys [PATTERN]`,
-// `hmps --help`, `hmps COMMAND --help`.
-=======
-// The command line: `hmps run|render|record|snapshot SCENE [options]`, `hmps keys`,
 // `hmps --help`, `hmps COMMAND --help`, `hmps --version`.
->>>>>>> wt-docs
 #pragma once
 
 #include <optional>

@@ -94,49 +94,15 @@ std::string frames_text(const RecordingStatistics& statistics, const std::string
            " frames/s)\n";
 }
 
-<<<<<<< HEAD
 // The time of a static solution in its VTK series: the end of the loads' ramps, or 1 (the
 // full load) when nothing ramps, so the reference at t = 0 and the solution never share one.
 double static_solution_time(const Session& session) {
     return session.time() > 0.0 ? session.time() : 1.0;
 }
 
-// `hmps run` of a scene with scene.static = true: the equilibrium instead of a run in time;
-// outputs as for a run, with the solve's statistics in the summary.
-=======
-// Why a static solve stopped short, and what to change.
-std::string static_failure(const StaticResult& result, const Scene& scene) {
-    const bool newton = scene.static_linear || scene.static_method == StaticMethod::newton;
-    const std::string residual = " (residual " + format_number(result.residual, "%.3g") +
-                                 ", tolerance " + format_number(scene.static_tolerance, "%.3g") +
-                                 ")";
-    if (scene.static_linear)
-        return "static solve: the linear system K0 u = f could not be solved to the tolerance" +
-               residual + "; the supports may leave a rigid motion free (add a constraint)";
-    if (result.round_off_floor)
-        return "static solve stopped after " + std::to_string(result.steps) + " Newton iterations" +
-               residual +
-               ": the residual fell far below its start, then stopped at the round-off floor "
-               "of the forces; raise static.tolerance above it, or for a linear-theory "
-               "reference use static.linear = true";
-    if (result.stalled)
-        return "static solve stalled after " + std::to_string(result.steps) +
-               (newton ? " Newton iterations" : " relaxation steps") + residual +
-               (newton ? ": the load increment was halved 12 times; raise static.load_steps "
-                         "(now " +
-                             std::to_string(scene.static_load_steps) +
-                             ") or check for an instability (buckling, a free rigid motion)"
-                       : ": the residual stopped falling; try static.method = \"newton\" "
-                         "or raise static.tolerance");
-    return "static solve did not converge in " + std::to_string(result.steps) +
-           (newton ? " Newton iterations" : " relaxation steps") + residual +
-           "; raise static.max_iterations or static.tolerance";
-}
-
 // `hmps run` of a scene with scene.static = true: a static solve (Newton by default, dynamic
 // relaxation or the linear response as the scene chooses) instead of a run in time; outputs as
 // for a run, with the solve's statistics in the summary.
->>>>>>> wt-docs
 int execute_static(const CommandOptions& options, const Console& console, const Scene& scene) {
     const std::string why = " is a static solve (scene.static = true), which ";
     if (options.until)

@@ -628,15 +628,10 @@ const KeySpec scene_keys[] = {
      .kind = ValueKind::range,
      .presence = Presence::defaulted,
      .default_value = "\"auto\"",
-<<<<<<< HEAD
-     .description = "Colour-map range in the field's unit: `\"auto\"` follows each frame's "
-                    "extremes, `[min, max]` is fixed (a movie then does not flicker).",
-     .effect = Effect::display},
-=======
      .description = "Colour-map range in the field's unit: `\"auto\"` spans every frame drawn "
                     "so far (it only widens, so a movie does not flicker), `[min, max]` is "
-                    "fixed."},
->>>>>>> wt-docs
+                    "fixed.",
+     .effect = Effect::display},
     {.path = "render.director_length",
      .unit = "m",
      .presence = Presence::defaulted,

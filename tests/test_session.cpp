@@ -286,7 +286,6 @@ TEST_CASE("new run settings take effect at the next step; the samples follow the
     const RunSettings before = session.settings();
     session.advance_to(0.3);
     const std::size_t rows = session.record().timeseries().rows();
-    const double last_sample = session.record().timeseries().row(rows - 1)[0];
     RunSettings settings = before;
     settings.output_interval = 0.2;
     settings.check_interval = 3;
@@ -295,16 +294,19 @@ TEST_CASE("new run settings take effect at the next step; the samples follow the
     CHECK(session.settings().check_interval == 3);
     session.advance_to(0.75);
     const Timeseries& series = session.record().timeseries();
-    // Samples at the first steps at or after last_sample + 0.2 and + 0.4, none between.
+    // Samples at the first steps at or after the multiples of 0.2 past the change, 0.4 and
+    // 0.6, none between.
     REQUIRE(series.rows() == rows + 2);
     for (std::size_t k = 1; k <= 2; ++k) {
         const double time = series.row(rows + k - 1)[0];
-        CHECK(time >= last_sample + 0.2 * static_cast<double>(k) - 1e-12);
-        CHECK(time < last_sample + 0.2 * static_cast<double>(k) + before.dt);
+        CHECK(time >= 0.2 * static_cast<double>(k + 1) - 1e-12);
+        CHECK(time < 0.2 * static_cast<double>(k + 1) + before.dt);
     }
     // A model on another lattice is refused; the solid run has no shell model to change.
     Session finer = coarse_session({"shell.spacing=0.5"});
-    CHECK_THROWS_AS(session.mutable_run().set_model(finer.run().model()), std::logic_error);
+    CHECK_THROWS_AS(session.mutable_run().change(
+                        [&](Model& model, State&, RunSettings&) { model = finer.run().model(); }),
+                    std::logic_error);
     CHECK_THROWS_AS(Session(std::string(HMPS_SOURCE_DIR) + "/scenes/thick_block.toml",
                             {"solid.spacing=1.0"}, 0.5)
                         .mutable_run(),
