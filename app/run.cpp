@@ -9,7 +9,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <stdexcept>
+#include <type_traits>
 
 namespace hmps {
 
@@ -175,7 +177,8 @@ namespace {
 // Every array of the State, derived ones (forces, slave energies and work, the contact hash)
 // included: a restored state then steps on exactly as the saved one would have, whatever the
 // engine reads from the previous step.
-template <class Visit> void visit_state_arrays(State& state, Visit visit) {
+// StateRef is State or const State.
+template <class StateRef, class Visit> void visit_state_arrays(StateRef& state, Visit visit) {
     visit("state.position", state.position);
     visit("state.velocity", state.velocity);
     visit("state.director", state.director);
@@ -207,7 +210,7 @@ void Run::save(ArchiveWriter& archive) const {
     archive.add("state.step", state_.step);
     archive.add("state.work", std::span<const double>(std::vector<double>{
                                   state_.external_work, state_.dissipated, state_.viscous_work}));
-    visit_state_arrays(const_cast<State&>(state_), [&](const char* name, const auto& values) {
+    visit_state_arrays(state_, [&](const char* name, const auto& values) {
         archive.add(name, std::span(values));
     });
     record_.save(archive);

@@ -4,7 +4,9 @@
 #include "errors.hpp"
 #include "number_format.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <span>
 
 namespace hmps {
 

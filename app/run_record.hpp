@@ -8,8 +8,6 @@
 #include "scene_setup.hpp"
 #include "timeseries.hpp"
 
-#include <algorithm>
-#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
