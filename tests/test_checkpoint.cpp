@@ -151,6 +151,10 @@ TEST_CASE("a checkpoint of another scene or lattice is refused naming what diffe
     Session finer(cantilever_path, {"shell.spacing=0.5"}, 1.0);
     Session block(block_path, {"solid.spacing=1.0"}, 0.5);
     CHECK_THROWS_WITH(finer.restore(reader_of(shell)), Contains("memory: state.position has"));
+    Session probed(cantilever_path, {"shell.spacing=1", "probe[1].name=mid", "probe[1].at=[5,5]"},
+                   1.0);
+    CHECK_THROWS_WITH(probed.restore(reader_of(shell)),
+                      Contains("timeseries columns (probes) differ"));
     const CheckpointIdentity identity = shell.identity(0.1);
     CHECK_THROWS_WITH(block.restore(reader_of(shell)), Contains("a checkpoint of a shell scene"));
     ArchiveWriter archive(checkpoint_format_version);
@@ -252,6 +256,12 @@ TEST_CASE("hmps run --resume continues a checkpointed run to the same bits on 2 
     CHECK(shown >= 0.6 - 1e-12);
     CHECK(shown < 0.61);
 
+    // Another SCENE than the saved run's is refused.
+    const CommandResult other = run_hmps({"snapshot", cantilever_path, "--from", whole, "--time",
+                                          "0.6", "-o", directory.file("o.png")});
+    check_one_line_error(other);
+    CHECK_THAT(other.err, Contains("not of " + cantilever_path));
+
     // A changed scene file is refused, with the scene named; so is a physics --set with --from.
     write_text(scene, source_file("scenes/cantilever.toml") + "\n# edited\n");
     const CommandResult changed = run_hmps({"run", "--resume", cut});
@@ -293,6 +303,16 @@ TEST_CASE("resuming or drawing from a directory without checkpoints or a damaged
         run_hmps({"run", "--resume", directory.path().string(), "--set", "shell.spacing=1"});
     check_one_line_error(with_set);
     CHECK_THAT(with_set.err, Contains("--set") && Contains("--resume"));
+    const CommandResult interval =
+        run_hmps({"run", cantilever_path, "--set", "shell.spacing=1", "--out", directory.file("o"),
+                  "--checkpoint-interval", "1e-6"});
+    check_one_line_error(interval);
+    CHECK_THAT(interval.err,
+               Contains("--checkpoint-interval") && Contains("shorter than the step"));
+    const CommandResult both =
+        run_hmps({"run", "--resume", directory.path().string(), "--checkpoint-interval", "1"});
+    check_one_line_error(both);
+    CHECK_THAT(both.err, Contains("--checkpoint-interval") && Contains("--resume"));
     const CommandResult no_scene = run_hmps({"run"});
     check_one_line_error(no_scene);
     CHECK_THAT(no_scene.err, Contains("missing SCENE"));
