@@ -53,7 +53,6 @@ StepLimits apply_live_keys(const Scene& next, double end_time, double dt_elastic
         const ContactModel& c = *contact;
         const bool changed = c.skin != current.contact.skin ||
                              c.stiffness != current.contact.stiffness ||
-                             c.friction != current.contact.friction ||
                              c.self.distance != current.contact.self.distance ||
                              c.self.stiffness != current.contact.self.stiffness;
         if (!changed) contact.reset();
@@ -62,10 +61,11 @@ StepLimits apply_live_keys(const Scene& next, double end_time, double dt_elastic
     run.change([&](Model& model, State& state, RunSettings& settings) {
         const Energies before = energies(model, state);
         apply_settings(next, end_time, settings);
-        model.small_rotation_bound = next.theta_max;
-        model.damping = next.damping;
+        model.options.small_rotation_bound = next.theta_max;
+        model.options.damping = next.damping;
+        model.options.friction = next.contact.friction;
         // Strain-rate damping switched on mid-run needs the start-of-step configuration.
-        if (model.damping.strain_rate > 0.0 && state.previous_position.empty()) {
+        if (model.options.damping.strain_rate > 0.0 && state.previous_position.empty()) {
             state.previous_position = state.position;
             state.previous_director = state.director;
             state.slave_dissipation.assign(model.slaves, 0.0);

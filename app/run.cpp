@@ -200,7 +200,7 @@ void Run::check() {
     if (health.trouble == Trouble::rotation_bound)
         fail("|theta| = " + format_number(health.value) + " rad at " + master_text(health.master) +
              " passed the small-rotation model's bound model.theta_max = " +
-             format_number(model_.small_rotation_bound) +
+             format_number(model_.options.small_rotation_bound) +
              " rad; use model.rotations = \"finite\" or a smaller load");
 }
 

@@ -181,7 +181,6 @@ ContactModel make_contact_model(const Model& model, const ModelSettings& setting
 
     const double automatic = default_contact_stiffness(model);
     out.skin = c.distance > 0.0 ? c.distance : 0.5 * model.thickness;
-    out.friction = c.friction;
     out.stiffness = c.stiffness > 0.0 ? c.stiffness : automatic;
     if (!out.obstacles.empty()) {
         // Tributary area A_i = m_i / (rho h), so k_i / m_i = stiffness / (rho h) everywhere.
@@ -235,7 +234,7 @@ void add_contact_forces(const Model& model, State& state) {
 }
 
 void apply_friction(const Model& model, State& state, double dt, double kicked_dt) {
-    const double mu = model.contact.friction;
+    const double mu = model.options.friction;
     // Serial in master order: the dissipated sum is the same for any thread count.
     for (int i = 0; i < model.masters; ++i) {
         const double* fn = &state.contact_normal_force[3 * i];

@@ -44,7 +44,6 @@ double signed_distance(const Obstacle& obstacle, const double point[3], double n
 struct ContactModel {
     std::vector<Obstacle> obstacles;
     double skin = 0.0;                    // m: penetration p = skin - signed distance
-    double friction = 0.0;                // Coulomb coefficient
     double stiffness = 0.0;               // N/m^3 resolved
     std::vector<double> master_stiffness; // k_i = stiffness * A_i (N/m), with obstacles only
     SelfContactModel self;

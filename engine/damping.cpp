@@ -19,7 +19,7 @@ void check_damping(const DampingSettings& damping) {
 }
 
 void damp_velocities(const Model& model, State& state, double dt) {
-    const double factor = std::exp(-model.damping.mass * dt);
+    const double factor = std::exp(-model.options.damping.mass * dt);
     const double removed_fraction = 1.0 - factor * factor;
     const bool small = model.rotations == Rotations::small;
     double kinetic = 0.0; // serial sum in master order: identical for any thread count
@@ -50,7 +50,7 @@ void remember_configuration(State& state) {
 }
 
 void viscous_slave_pass(const Model& model, State& state, double dt) {
-    const double viscous_factor = model.damping.strain_rate / dt;
+    const double viscous_factor = model.options.damping.strain_rate / dt;
 #pragma omp parallel for schedule(static)
     for (int s = 0; s < model.slaves; ++s) {
         const kernel::SlaveGradients q =
@@ -105,7 +105,7 @@ void viscous_slave_pass(const Model& model, State& state, double dt) {
 }
 
 double damped_time_step(const Model& model, double undamped_dt) {
-    const double zeta = model.damping.strain_rate / undamped_dt; // (2/dt) tau / 2
+    const double zeta = model.options.damping.strain_rate / undamped_dt; // (2/dt) tau / 2
     if (zeta == 0.0) return undamped_dt;
     return undamped_dt * (std::sqrt(1.0 + zeta * zeta) - zeta);
 }

@@ -87,7 +87,7 @@ Health check_health(const Model& model, const State& state) {
     }
     if (small) {
         const RotationExtent extent = max_rotation(model, state);
-        if (extent.value > model.small_rotation_bound)
+        if (extent.value > model.options.small_rotation_bound)
             return {Trouble::rotation_bound, extent.master, extent.value};
     }
     return {};

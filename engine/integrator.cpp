@@ -36,13 +36,13 @@ void step(const Model& model, State& state, double dt) {
     const double half = 0.5 * dt;
     const bool small = model.rotations == Rotations::small;
     // Damping is on or off for a whole step, so its decays still wrap the step symmetrically.
-    const bool damped = state.time >= model.damping.start;
-    const bool mass_damping = damped && model.damping.mass > 0.0;
-    const bool viscous = damped && model.damping.strain_rate > 0.0;
+    const bool damped = state.time >= model.options.damping.start;
+    const bool mass_damping = damped && model.options.damping.mass > 0.0;
+    const bool viscous = damped && model.options.damping.strain_rate > 0.0;
     const bool prescribed = !model.prescribed.empty();
     // Half of the friction after each half kick: a sticking master then drifts with zero
     // velocity instead of creeping by dt/2 of the tangential force each step.
-    const bool friction = model.contact.friction > 0.0 && !model.contact.obstacles.empty();
+    const bool friction = model.options.friction > 0.0 && !model.contact.obstacles.empty();
     // Mass damping wraps the kicks symmetrically (decay, kick, drift, kick, decay).
     if (mass_damping) damp_velocities(model, state, half);
     kernel::kick_pass(model, state, half);

@@ -148,7 +148,7 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
     m.material = s.material;
     m.rotary_inertia_scaled = s.rotary_inertia_scaling;
     m.director_hourglass = s.director_hourglass;
-    m.small_rotation_bound = s.small_rotation_bound;
+    m.options.small_rotation_bound = s.small_rotation_bound;
 
     const double E = s.material.young, nu = s.material.poisson, h = s.thickness;
     const double shear_modulus = E / (2.0 * (1.0 + nu));
@@ -309,8 +309,9 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
         m.loads.push_back(make_load(m, spec));
     m.projections = make_projections(m, s.partial_supports);
     add_prescribed_motion(m, s.prescribed);
-    m.damping = s.damping;
+    m.options.damping = s.damping;
     m.contact = make_contact_model(m, s);
+    m.options.friction = s.contact.friction;
     return m;
 }
 

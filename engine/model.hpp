@@ -43,6 +43,15 @@ struct ModelSettings {
     SelfContactSettings self_contact;
 };
 
+// The scalars a step only reads and a running session may change between two steps
+// (app/live_parameters.hpp), as MuJoCo's mjOption: the engine never writes them. The loads'
+// vectors, pressures and ramps (Model::loads) are the other such values.
+struct StepOptions {
+    DampingSettings damping;
+    double friction = 0.0;             // Coulomb coefficient against the obstacles (-)
+    double small_rotation_bound = 0.3; // rad: largest |theta| the small model accepts
+};
+
 struct Model {
     int masters = 0, slaves = 0;
     Rotations rotations = Rotations::small;
@@ -50,7 +59,7 @@ struct Model {
     Material material;
     bool rotary_inertia_scaled = false;
     bool director_hourglass = false;
-    double small_rotation_bound = 0.3;
+    StepOptions options;
 
     // Stiffness per unit reference area (FORMULATION.md §4).
     double membrane_stiffness = 0.0; // E h / (1 - nu^2)
@@ -98,13 +107,12 @@ struct Model {
     std::vector<Load> loads;                      // empty: no load pass
     std::vector<Projection> projections;          // partial supports; empty: no projection pass
     std::vector<PrescribedMotionSpec> prescribed; // moving pins and clamps; empty: none
-    DampingSettings damping;
     ContactModel contact; // obstacles and self-contact; inactive: no contact pass
     // True when a step is just the bare kernel (no loads, projections, prescribed motion,
     // damping or contact to apply).
     bool bare_kernel() const {
-        return loads.empty() && projections.empty() && prescribed.empty() && !damping.any() &&
-               !contact.active();
+        return loads.empty() && projections.empty() && prescribed.empty() &&
+               !options.damping.any() && !contact.active();
     }
 
     // Faces of the reference surface split into triangles (3 masters each), for output

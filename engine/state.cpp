@@ -25,7 +25,7 @@ State make_rest_state(const Model& model) {
         state.external_director_force.assign(3 * n, 0.0);
     }
     state.director_force.assign(3 * n, 0.0);
-    if (model.damping.strain_rate > 0.0) {
+    if (model.options.damping.strain_rate > 0.0) {
         state.previous_position = state.position;
         state.previous_director = state.director;
         state.slave_dissipation.assign(model.slaves, 0.0);

@@ -309,7 +309,7 @@ TEST_CASE("advance is step after step to the bit on any threads, and reports the
           "positions after every step",
           "[integrator][determinism]") {
     Model damped = free_plate(Rotations::finite);
-    damped.damping.mass = 0.3; // not a bare kernel: advance() steps one by one
+    damped.options.damping.mass = 0.3; // not a bare kernel: advance() steps one by one
     REQUIRE_FALSE(damped.bare_kernel());
     for (const Model& model :
          {free_plate(Rotations::small), free_plate(Rotations::finite), damped}) {

@@ -143,7 +143,7 @@ std::vector<double> fingerprint(const Session& session) {
     values.insert(values.end(),
                   {s.external_work, s.dissipated, settings.dt, settings.output_interval,
                    static_cast<double>(settings.check_interval), settings.energy_growth,
-                   model.small_rotation_bound, model.contact.self.distance,
+                   model.options.small_rotation_bound, model.contact.self.distance,
                    model.contact.self.stiffness, session.end_time()});
     return values;
 }
