@@ -149,7 +149,7 @@ void Run::check() {
         fail("|theta| = " + format_number(health.value) + " rad at " +
              master_text(model_.reference_position, health.master) +
              " passed the small-rotation model's bound model.theta_max = " +
-             format_number(model_.small_rotation_bound) +
+             format_number(model_.options.small_rotation_bound) +
              " rad; use model.rotations = \"finite\" or a smaller load");
 }
 
