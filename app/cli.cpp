@@ -2,8 +2,10 @@
 
 #include "commands.hpp"
 #include "errors.hpp"
+#include "interrupt.hpp"
 #include "movie_encoder.hpp"
 #include "number_format.hpp"
+#include "output.hpp"
 #include "parameters.hpp"
 #include "usage.hpp"
 
@@ -233,6 +235,7 @@ void apply_flag(const FlagSpec& spec, const std::string& value, CommandKind kind
         break;
     case Flag::output:
         options.output = non_empty("-o", value, spec.allowed);
+        check_output_file(*options.output, "-o");
         if (kind == CommandKind::record) movie_format(*options.output);
         if (kind == CommandKind::snapshot &&
             std::filesystem::path(*options.output).extension() != ".png")
@@ -317,6 +320,10 @@ Command parse_command_line(const std::vector<std::string>& arguments) {
 
 int run_command_line(const std::vector<std::string>& arguments, std::ostream& out,
                      std::ostream& err, bool stderr_is_terminal) {
+    // The output directories a command locked are free again when it returns.
+    struct ReleaseLocks {
+        ~ReleaseLocks() { release_output_locks(); }
+    } release_locks;
     try {
         const Command command = parse_command_line(arguments);
         if (command.kind == CommandKind::help) {
@@ -347,6 +354,10 @@ int run_command_line(const std::vector<std::string>& arguments, std::ostream& ou
     } catch (const InputError& error) {
         err << "hmps: error: " << error.what() << "\n";
         return exit_bad_input;
+    } catch (const Interrupted& error) {
+        // Before the run loop took over (the outputs of a run are written by the command).
+        err << "hmps: " << error.what() << "; nothing written\n";
+        return interrupted_exit_code();
     } catch (const render::RenderError& error) {
         err << "hmps: error: cannot render: " << error.what() << "\n";
         return exit_internal;

@@ -1,6 +1,7 @@
 #include "commands.hpp"
 
 #include "errors.hpp"
+#include "interrupt.hpp"
 #include "movie_encoder.hpp"
 #include "number_format.hpp"
 #include "output.hpp"
@@ -51,12 +52,13 @@ std::unique_ptr<VtkSeries> vtk_series(const CommandOptions& options, const Sessi
 
 // The parent directory of an -o FILE, created like an output directory.
 void prepare_parent_directory(const fs::path& file) {
-    prepare_output_directory(file.has_parent_path() ? file.parent_path() : fs::path("."), "-o");
+    prepare_output_directory(file.has_parent_path() ? file.parent_path() : fs::path("."), "-o",
+                             DirectoryWriters::shared);
 }
 
-// Runs the frame loop with a progress bar. A numerical failure ends it after the outputs up
-// to it were completed; the session keeps the failure for the summary, and only a loop that
-// ran to the end returns statistics.
+// Runs the frame loop with a progress bar. A numerical failure or an interrupt ends it after
+// the outputs up to it were completed; the session keeps the failure for the summary, and only
+// a loop that ran to the end returns statistics.
 std::optional<RecordingStatistics> record(Session& session, const FrameSchedule& schedule,
                                           const FrameOutputs& outputs, const Console& console) {
     ProgressBar progress(console.err, session.end_time(), console.progress);
@@ -64,9 +66,25 @@ std::optional<RecordingStatistics> record(Session& session, const FrameSchedule&
     try {
         statistics = record_frames(session, schedule, session.end_time(), outputs, progress);
     } catch (const NumericalFailure&) {
+    } catch (const Interrupted&) {
     }
     progress.finish();
     return statistics;
+}
+
+// 0, 3 for a numerical failure, 128 + the signal for an interrupted run.
+int exit_code(const RunSummary& summary) {
+    if (summary.interrupted) return interrupted_exit_code();
+    return summary.ok ? exit_ok : exit_numerical_failure;
+}
+
+// The stderr lines for a run that did not reach its end.
+void report_stop(const RunSummary& summary, const Console& console) {
+    if (!summary.ok) console.err << "hmps: numerical failure: " << summary.message << "\n";
+    if (summary.interrupted)
+        console.err << "hmps: " << interrupt_text()
+                    << " at t = " << format_number(summary.time_reached) << " s (step "
+                    << summary.steps << "); outputs written up to there\n";
 }
 
 // Writes timeseries.csv and summary.json, reports a failure and prints the summary, what was
@@ -74,15 +92,15 @@ std::optional<RecordingStatistics> record(Session& session, const FrameSchedule&
 int finish_run(const Session& session, const fs::path& directory, const CommandOptions& options,
                const Console& console, const std::string& recorded, const VtkSeries* vtk) {
     const RunSummary summary = session.summary();
-    if (!summary.ok) console.err << "hmps: numerical failure: " << summary.message << "\n";
+    report_stop(summary, console);
     session.write_run_outputs(directory);
-    if (options.quiet) return summary.ok ? exit_ok : exit_numerical_failure;
+    if (options.quiet) return exit_code(summary);
     console.out << summary_text(summary) << recorded;
     if (vtk)
         console.out << "  " << vtk->files() << " VTK files and "
                     << (vtk->directory() / vtk->collection_file()).string() << "\n";
     console.out << "  outputs in " << directory.string() << "\n";
-    return summary.ok ? exit_ok : exit_numerical_failure;
+    return exit_code(summary);
 }
 
 std::string frames_text(const RecordingStatistics& statistics, const std::string& where) {
@@ -149,6 +167,7 @@ int execute_static(const CommandOptions& options, const Console& console, const 
     solve.tolerance = scene.static_tolerance;
     solve.max_steps = scene.static_max_iterations;
     solve.load_steps = scene.static_load_steps;
+    solve.stop_requested = [] { return interrupt_requested(); };
     RunFacts facts;
     facts.lattice = setup.lattice;
     facts.dt_stable = setup.dt_stable;
@@ -159,7 +178,9 @@ int execute_static(const CommandOptions& options, const Console& console, const 
     const auto start = std::chrono::steady_clock::now();
     try {
         facts.relaxation = run.solve_static(solve, scene.static_method, scene.static_linear);
-        if (!facts.relaxation->converged) facts.failure = static_failure(*facts.relaxation, scene);
+        facts.interrupted = facts.relaxation->stopped;
+        if (!facts.relaxation->converged && !facts.interrupted)
+            facts.failure = static_failure(*facts.relaxation, scene);
     } catch (const NumericalFailure& failure) {
         facts.failure = failure.what();
     }
@@ -168,15 +189,15 @@ int execute_static(const CommandOptions& options, const Console& console, const 
     if (vtk) vtk->write(run.state().time, vtk_polydata(run.model(), run.state()));
 
     const RunSummary summary = summarize_run(scene, run, facts);
-    if (!summary.ok) console.err << "hmps: numerical failure: " << summary.message << "\n";
+    report_stop(summary, console);
     write_run_outputs(directory, run.timeseries(), summary);
-    if (options.quiet) return summary.ok ? exit_ok : exit_numerical_failure;
+    if (options.quiet) return exit_code(summary);
     console.out << summary_text(summary);
     if (vtk)
         console.out << "  " << vtk->files() << " VTK files and "
                     << (vtk->directory() / vtk->collection_file()).string() << "\n";
     console.out << "  outputs in " << directory.string() << "\n";
-    return summary.ok ? exit_ok : exit_numerical_failure;
+    return exit_code(summary);
 }
 
 // render and record draw a run in time, which a static scene does not have.
@@ -185,6 +206,16 @@ void require_time_run(const Session& session, const std::string& command) {
         throw InputError(session.scene().file + ": scene.static: hmps " + command +
                          " draws a run in time; allowed: hmps run for a static solve, or "
                          "--set scene.static=false --set scene.duration=T");
+}
+
+// A snapshot shows a state of the scene's run, which ends at scene.duration.
+void require_snapshot_time(const Session& session, double time) {
+    const double duration = session.scene().duration;
+    if (time > duration)
+        throw InputError("--time: " + format_number(time) + " s is beyond the end of " +
+                         session.scene().file + " (scene.duration = " + format_number(duration) +
+                         " s); allowed: 0.." + format_number(duration) +
+                         ", or a longer run with --set scene.duration=" + format_number(time));
 }
 
 } // namespace
@@ -255,8 +286,10 @@ int execute_snapshot(const CommandOptions& options, const Console& console) {
     Session session(options.scene, options.overrides,
                     time > 0.0 ? std::optional<double>(time) : std::nullopt);
     if (time > 0.0) require_time_run(session, "snapshot --time");
+    require_snapshot_time(session, time);
     prepare_parent_directory(*options.output);
     if (time > 0.0 && !record(session, every(time / progress_slices, time), {}, console)) {
+        throw_if_interrupted(); // no picture: the state at T was not reached
         console.err << "hmps: numerical failure: " << session.failure() << "\n";
         return exit_numerical_failure;
     }

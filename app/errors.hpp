@@ -1,4 +1,4 @@
-// The two ways a run ends early, each carrying one line for the user.
+// The three ways a run ends early, each carrying one line for the user.
 #pragma once
 
 #include <stdexcept>
@@ -16,6 +16,13 @@ class InputError : public std::runtime_error {
 class NumericalFailure : public std::runtime_error {
   public:
     explicit NumericalFailure(const std::string& message) : std::runtime_error(message) {}
+};
+
+// SIGINT or SIGTERM asked the run to stop (interrupt.hpp): the outputs are completed up to the
+// state reached, and the exit code is 128 + the signal.
+class Interrupted : public std::runtime_error {
+  public:
+    explicit Interrupted(const std::string& message) : std::runtime_error(message) {}
 };
 
 } // namespace hmps

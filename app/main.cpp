@@ -1,5 +1,7 @@
-// The hmps executable: everything lives in hmps_app; this only guards against crashes.
+// The hmps executable: everything lives in hmps_app; this installs the SIGINT and SIGTERM
+// handlers (a clean stop at the end of the current step) and guards against crashes.
 #include "cli.hpp"
+#include "interrupt.hpp"
 
 #include <exception>
 #include <iostream>
@@ -9,6 +11,7 @@
 #include <vector>
 
 int main(int argc, char** argv) {
+    hmps::install_interrupt_handlers();
     try {
         const std::vector<std::string> arguments(argv + 1, argv + argc);
         return hmps::run_command_line(arguments, std::cout, std::cerr,

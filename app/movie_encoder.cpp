@@ -1,7 +1,9 @@
 #include "movie_encoder.hpp"
 
 #include "errors.hpp"
+#include "interrupt.hpp"
 #include "number_format.hpp"
+#include "output.hpp"
 
 #include <cerrno>
 #include <csignal>
@@ -88,8 +90,11 @@ MovieEncoder::MovieEncoder(fs::path target, int width, int height, double fps)
                          " is odd: H.264 in yuv420p needs an even width and height; allowed: "
                          "even sizes (--size or render.width, render.height), or a .gif");
     const std::string program = find_ffmpeg();
-    temporary_ = target_;
-    temporary_ += ".tmp";
+    check_output_file(target_, "-o");
+    // Unique to this process, so two recordings of one target never write one file: the last
+    // to finish wins, each movie complete.
+    temporary_ = temporary_path(target_);
+    temporary_cleanup_ = std::make_unique<AbortCleanup>(temporary_);
 
     // A dying ffmpeg closes the pipe; the write must then fail with EPIPE so the error can be
     // reported, instead of SIGPIPE killing hmps without a word.
@@ -119,8 +124,21 @@ MovieEncoder::MovieEncoder(fs::path target, int width, int height, double fps)
     posix_spawn_file_actions_adddup2(&actions, ends[0], STDIN_FILENO);
     posix_spawn_file_actions_adddup2(&actions, log_, STDOUT_FILENO);
     posix_spawn_file_actions_adddup2(&actions, log_, STDERR_FILENO);
+    // ffmpeg in a process group of its own: a terminal's Ctrl-C goes to hmps's group only, so
+    // ffmpeg is not killed mid-file but closed by hmps after the last frame (interrupt.hpp).
+    // The signals hmps ignores (SIGPIPE) or handles get their default action in ffmpeg.
+    posix_spawnattr_t attributes;
+    posix_spawnattr_init(&attributes);
+    sigset_t defaults;
+    sigemptyset(&defaults);
+    for (int signal : {SIGPIPE, SIGINT, SIGTERM})
+        sigaddset(&defaults, signal);
+    posix_spawnattr_setsigdefault(&attributes, &defaults);
+    posix_spawnattr_setpgroup(&attributes, 0);
+    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF);
     const int spawned =
-        ::posix_spawn(&child_, program.c_str(), &actions, nullptr, argv.data(), environ);
+        ::posix_spawn(&child_, program.c_str(), &actions, &attributes, argv.data(), environ);
+    posix_spawnattr_destroy(&attributes);
     posix_spawn_file_actions_destroy(&actions);
     ::close(ends[0]);
     if (spawned != 0) {
@@ -129,6 +147,7 @@ MovieEncoder::MovieEncoder(fs::path target, int width, int height, double fps)
         ::close(log_);
         throw InputError("cannot start " + program + ": " + std::strerror(spawned));
     }
+    child_kill_ = std::make_unique<AbortKill>(child_);
 }
 
 MovieEncoder::~MovieEncoder() {
@@ -152,6 +171,7 @@ int MovieEncoder::wait_for_ffmpeg() {
     while (::waitpid(child_, &status, 0) < 0 && errno == EINTR) {
     }
     child_ = -1;
+    child_kill_.reset();
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 

@@ -1,13 +1,17 @@
 // A movie made by an ffmpeg child process that reads raw RGB frames from a pipe: H.264 in MP4
 // (yuv420p, so even sizes only) or a GIF with a palette made from the whole movie. No frame
-// touches the disk. ffmpeg writes to a temporary name next to the target, and the movie is
-// renamed onto the target only when ffmpeg finished cleanly, so a failed recording never
-// destroys an earlier movie.
+// touches the disk. ffmpeg writes to a temporary name next to the target, unique to the process,
+// and the movie is renamed onto the target only when ffmpeg finished cleanly, so a failed
+// recording never destroys an earlier movie and two recordings of one target never mix.
+// ffmpeg runs in a process group of its own, so a terminal's Ctrl-C reaches only hmps, which
+// then closes the movie after the last frame.
 #pragma once
 
 #include "frame_sink.hpp"
+#include "interrupt.hpp"
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <sys/types.h>
 
@@ -50,6 +54,9 @@ class MovieEncoder : public FrameSink {
     int pipe_ = -1; // write end of ffmpeg's stdin
     int log_ = -1;  // ffmpeg's stderr, a temporary file
     pid_t child_ = -1;
+    // An abort by a second signal kills ffmpeg and removes the temporary (interrupt.hpp).
+    std::unique_ptr<AbortCleanup> temporary_cleanup_;
+    std::unique_ptr<AbortKill> child_kill_;
 };
 
 } // namespace hmps

@@ -1,12 +1,20 @@
 #include "output.hpp"
 
 #include "errors.hpp"
+#include "interrupt.hpp"
 #include "json_writer.hpp"
 #include "number_format.hpp"
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <fcntl.h>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace hmps {
@@ -32,7 +40,7 @@ std::string summary_json(const RunSummary& s) {
     JsonWriter json;
     json.begin_object();
     json.key("scene").value(s.scene);
-    json.key("status").value(s.ok ? "ok" : "failed");
+    json.key("status").value(s.interrupted ? "interrupted" : s.ok ? "ok" : "failed");
     json.key("message").value(s.message);
     json.key("masters").value(s.masters);
     json.key("slaves").value(s.slaves);
@@ -103,18 +111,96 @@ std::string summary_json(const RunSummary& s) {
     return json.str();
 }
 
-void prepare_output_directory(const fs::path& directory, const std::string& flag) {
+namespace {
+
+struct HeldLock {
+    dev_t device;
+    ino_t inode;
+    int fd;
+};
+std::mutex held_locks_mutex;
+std::vector<HeldLock> held_locks;
+
+// The process holding a flock on the inode, from /proc/locks ("1: FLOCK  ADVISORY  WRITE
+// 1234 08:01:5678 0 EOF"), or 0 when it cannot be told.
+long lock_holder(ino_t inode) {
+    std::ifstream locks("/proc/locks");
+    for (std::string line; std::getline(locks, line);) {
+        std::istringstream fields(line);
+        std::string number, kind, mode, access, pid, file;
+        fields >> number >> kind;
+        if (kind == "->") fields >> kind; // a waiter
+        fields >> mode >> access >> pid >> file;
+        if (kind != "FLOCK") continue;
+        const std::size_t colon = file.rfind(':');
+        if (colon == std::string::npos || file.substr(colon + 1) != std::to_string(inode)) continue;
+        const long holder = std::atol(pid.c_str());
+        if (holder > 0 && holder != ::getpid()) return holder;
+    }
+    return 0;
+}
+
+// An exclusive flock on the directory, held until release_output_locks(): a second hmps
+// writing the same directory (two renders into one --frames folder would interleave their
+// frames, two runs into one --out their timeseries and summaries) is refused.
+void lock_directory(const fs::path& directory, const std::string& flag) {
+    const int fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) return; // checked as unwritable by the caller
+    struct stat status = {};
+    if (::fstat(fd, &status) != 0) {
+        ::close(fd);
+        return;
+    }
+    std::lock_guard guard(held_locks_mutex);
+    for (const HeldLock& held : held_locks)
+        if (held.device == status.st_dev && held.inode == status.st_ino) {
+            ::close(fd); // this process writes it already (e.g. --out and --vtk the same)
+            return;
+        }
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+        const int reason = errno;
+        ::close(fd);
+        if (reason != EWOULDBLOCK) return; // a file system without locks: not guarded
+        const long holder = lock_holder(status.st_ino);
+        throw InputError(
+            flag + " " + directory.string() + ": is being written by " +
+            (holder > 0 ? "process " + std::to_string(holder) : std::string("another process")) +
+            " (another hmps run); allowed: a directory no other run writes to, or "
+            "wait until that run ends");
+    }
+    held_locks.push_back({status.st_dev, status.st_ino, fd});
+}
+
+} // namespace
+
+void prepare_output_directory(const fs::path& directory, const std::string& flag,
+                              DirectoryWriters writers) {
     const auto fail = [&](const std::string& what) {
         throw InputError(flag + " " + directory.string() + ": " + what +
                          "; allowed: a directory that can be created and written");
     };
     std::error_code error;
     if (fs::exists(directory, error) && !fs::is_directory(directory, error))
-        fail("exists and is not a directory");
+        fail(std::string("exists and is not a directory (") + std::strerror(ENOTDIR) + ")");
     fs::create_directories(directory, error);
     if (error) fail("cannot create the directory: " + error.message());
     if (::access(directory.c_str(), W_OK) != 0)
         fail(std::string("cannot write there: ") + std::strerror(errno));
+    if (writers == DirectoryWriters::this_run_only) lock_directory(directory, flag);
+}
+
+void release_output_locks() {
+    std::lock_guard guard(held_locks_mutex);
+    for (const HeldLock& held : held_locks)
+        ::close(held.fd);
+    held_locks.clear();
+}
+
+void check_output_file(const fs::path& file, const std::string& flag) {
+    std::error_code error;
+    if (fs::is_directory(file, error))
+        throw InputError(flag + " " + file.string() + ": " + std::strerror(EISDIR) +
+                         "; allowed: the name of a file, not of an existing directory");
 }
 
 namespace {
@@ -134,22 +220,27 @@ bool write_completely(const fs::path& path, const std::string& content) {
 } // namespace
 
 void write_files(const fs::path& directory, const std::vector<OutputFile>& files) {
+    // Unique per process and call: two writers of one directory never share a temporary, and
+    // the last complete one wins. Each is registered for removal by an abort (interrupt.hpp).
     std::vector<fs::path> temporaries;
+    std::vector<AbortCleanup> cleanups;
+    cleanups.reserve(files.size());
     const auto discard_temporaries = [&] {
         std::error_code ignored;
         for (const fs::path& path : temporaries)
             fs::remove(path, ignored);
     };
     for (const OutputFile& file : files) {
-        const fs::path temporary = directory / (file.name + ".tmp");
+        const fs::path temporary = temporary_path(directory / file.name);
+        cleanups.emplace_back(temporary);
         if (!write_completely(temporary, file.content)) {
             const std::string reason = std::strerror(errno);
-            // Remove a partial temporary we made, never something that was there before.
+            // The name is this process's own: a partial file there is ours to remove.
             std::error_code ignored;
-            if (fs::is_regular_file(temporary, ignored)) fs::remove(temporary, ignored);
+            fs::remove(temporary, ignored);
             discard_temporaries();
-            throw InputError(temporary.string() + ": cannot write " + file.name + ": " + reason +
-                             " (earlier results left untouched)");
+            throw InputError((directory / file.name).string() + ": cannot write " + file.name +
+                             ": " + reason + " (earlier results left untouched)");
         }
         temporaries.push_back(temporary);
     }

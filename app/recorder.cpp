@@ -2,6 +2,7 @@
 
 #include "encoder_thread.hpp"
 #include "errors.hpp"
+#include "interrupt.hpp"
 
 #include <chrono>
 
@@ -19,6 +20,7 @@ RecordingStatistics record_frames(Session& session, const FrameSchedule& schedul
     long long last_vtk_step = -1;
     try {
         for (long long frame = 0; frame < schedule.count; ++frame) {
+            throw_if_interrupted(); // also between frames that show the same step
             session.advance_to(schedule.time(frame));
             if (outputs.images)
                 encoder.submit(
@@ -36,6 +38,9 @@ RecordingStatistics record_frames(Session& session, const FrameSchedule& schedul
         session.advance_to(end_time);
         session.check();
     } catch (const NumericalFailure&) {
+        complete_outputs();
+        throw;
+    } catch (const Interrupted&) {
         complete_outputs();
         throw;
     }

@@ -24,8 +24,10 @@ struct RecordingStatistics {
 
 // Takes every frame of the schedule, then steps on to end_time and checks the final state. A
 // frame that shows the same step as the one before adds no VTK file.
-// On NumericalFailure the frames before it are still completed (the movie is closed and kept)
-// before the failure is rethrown; on any other error the outputs are abandoned.
+// On NumericalFailure, and on Interrupted (SIGINT or SIGTERM, polled between frames and by the
+// run between chunks of steps), the frames before it are still completed (the movie is closed
+// and kept, a PNG folder loses an earlier render's frames past the last one written) before
+// the exception is rethrown; on any other error the outputs are abandoned.
 RecordingStatistics record_frames(Session& session, const FrameSchedule& schedule, double end_time,
                                   const FrameOutputs& outputs, ProgressBar& progress);
 

@@ -1,6 +1,7 @@
 #include "run.hpp"
 
 #include "errors.hpp"
+#include "interrupt.hpp"
 #include "number_format.hpp"
 
 #include "engine/diagnostics.hpp"
@@ -74,6 +75,7 @@ void Run::advance_to_step(long long end_step) {
         check();
     }
     while (state_.step < end_step) {
+        throw_if_interrupted(); // between chunks, with every step so far recorded
         // The steps up to the next check or sample in one engine call, which runs them in
         // one parallel region; the per-step records are filled in from its probe positions.
         const long long count = steps_to_next_event(end_step);

@@ -1,6 +1,7 @@
 #include "session.hpp"
 
 #include "errors.hpp"
+#include "interrupt.hpp"
 #include "output.hpp"
 #include "scene_setup.hpp"
 #include "vtk_output.hpp"
@@ -230,6 +231,7 @@ RunSummary Session::summary() const {
     facts.wall_s = stepping_seconds_;
     facts.threads = omp_get_max_threads();
     facts.failure = failure_;
+    facts.interrupted = interrupt_requested();
     return solid_run_ ? summarize_run(scene_, *solid_run_, facts)
                       : summarize_run(scene_, *run_, facts);
 }

@@ -1,6 +1,7 @@
 #include "solid_run.hpp"
 
 #include "errors.hpp"
+#include "interrupt.hpp"
 #include "number_format.hpp"
 
 #include <algorithm>
@@ -42,6 +43,7 @@ void SolidRun::advance_to_step(long long end_step) {
         check();
     }
     while (state_.step < end_step) {
+        throw_if_interrupted(); // between steps, with every step so far recorded
         solid_step(model_, state_, settings_.dt);
         record_step();
         const bool sample_due = schedule_.take(state_.time);

@@ -16,6 +16,7 @@ RunSummary summarize_run(const Scene& scene, const Run& run, const RunFacts& fac
     summary.scene = scene.name;
     summary.ok = facts.failure.empty();
     summary.message = facts.failure;
+    summary.interrupted = facts.interrupted;
     summary.masters = model.masters;
     summary.slaves = model.slaves;
     summary.spacing = model.spacing;
@@ -82,6 +83,7 @@ RunSummary summarize_run(const Scene& scene, const SolidRun& run, const RunFacts
     summary.scene = scene.name;
     summary.ok = facts.failure.empty();
     summary.message = facts.failure;
+    summary.interrupted = facts.interrupted;
     summary.masters = model.masters;
     summary.slaves = model.slaves;
     summary.spacing = std::min({model.spacing[0], model.spacing[1], model.spacing[2]});
@@ -126,7 +128,11 @@ RunSummary summarize_run(const Scene& scene, const SolidRun& run, const RunFacts
 }
 
 std::string summary_text(const RunSummary& s) {
-    std::string text = s.scene + ": " + (s.ok ? "ok" : "FAILED: " + s.message) + "\n";
+    std::string text = s.scene + ": " +
+                       (s.interrupted ? "interrupted"
+                        : s.ok        ? "ok"
+                                      : "FAILED: " + s.message) +
+                       "\n";
     const std::string cells =
         s.geometry == "rectangle"
             ? ", " + std::to_string(s.cells[0]) + " x " + std::to_string(s.cells[1]) + " cells"

@@ -34,7 +34,8 @@ struct StaticSummary {
 struct RunSummary {
     std::string scene;
     bool ok = true;
-    std::string message; // the failure, empty when ok
+    std::string message;      // the failure, empty when ok
+    bool interrupted = false; // a signal stopped it at time_reached (status "interrupted")
     int masters = 0, slaves = 0;
     double spacing = 0.0;           // actual: the smaller lattice step (m)
     double spacing_requested = 0.0; // m
@@ -64,6 +65,7 @@ struct RunFacts {
     double wall_s = 0.0;    // s spent stepping
     int threads = 1;
     std::string failure;                    // empty when the run finished
+    bool interrupted = false;               // SIGINT or SIGTERM stopped it (interrupt.hpp)
     std::optional<StaticResult> relaxation; // a static solve
     double static_tolerance = 0.0;
     bool static_linear = false;

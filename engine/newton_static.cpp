@@ -325,6 +325,10 @@ IncrementResult newton_increment(const Model& model, State& state, Tangent& tang
     int without_progress = 0;
     for (int iteration = 0; iteration < iterations_per_increment; ++iteration) {
         if (totals.steps >= settings.max_steps) break;
+        if (settings.stop_requested && settings.stop_requested()) {
+            totals.stopped = true;
+            break;
+        }
         ++totals.steps;
         const Freedoms f = make_freedoms(model, state);
         Eigen::SparseMatrix<double> K;
@@ -391,6 +395,7 @@ StaticResult newton_to_static(const Model& model, State& state, const StaticSett
         const IncrementResult outcome =
             newton_increment(model, state, tangent, settings.load_scale * target, settings, result);
         result.residual = outcome.residual;
+        if (result.stopped) break;
         if (outcome.outcome == IncrementOutcome::converged) {
             reached = target;
             cuts_in_a_row = 0;

@@ -413,6 +413,10 @@ StaticResult relax_to_static(const Model& model, State& state, const StaticSetti
             relaxation.compute_forces(load_factor);
             ++result.steps;
             if (result.steps % steps_per_residual_check == 0) {
+                if (settings.stop_requested && settings.stop_requested()) {
+                    result.stopped = true;
+                    break;
+                }
                 result.residual = relaxation.residual();
                 converged = result.residual < settings.tolerance;
                 if (result.residual < 0.999 * best) {

@@ -8,6 +8,8 @@
 
 #include "state.hpp"
 
+#include <functional>
+
 namespace hmps {
 
 struct StaticSettings {
@@ -20,6 +22,9 @@ struct StaticSettings {
     int load_steps = 1;
     // The loads act at this multiple of their value (a negative one reverses them).
     double load_scale = 1.0;
+    // Polled between Newton iterations and every few relaxation steps: true stops the solve
+    // there with StaticResult::stopped (the front end's Ctrl-C; the engine knows no signals).
+    std::function<bool()> stop_requested;
 };
 
 struct StaticResult {
@@ -35,6 +40,7 @@ struct StaticResult {
     long long resets = 0;   // kinetic-energy peaks at which the velocities were zeroed
     int mass_increases = 0; // restarts with doubled fictitious masses after an instability
     double residual = 0.0;  // final relative residual
+    bool stopped = false;   // settings.stop_requested ended it early (then not converged)
 };
 
 // Relative out-of-balance of a state: the larger of |f| over the free translational degrees
