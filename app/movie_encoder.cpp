@@ -5,6 +5,7 @@
 #include "number_format.hpp"
 #include "output.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -184,10 +185,22 @@ std::string MovieEncoder::ffmpeg_message() const {
         text.append(buffer, static_cast<std::size_t>(read));
         offset += read;
     }
-    while (!text.empty() && (text.back() == '\n' || text.back() == '\r'))
-        text.pop_back();
-    const std::size_t line_start = text.find_last_of("\r\n");
-    return line_start == std::string::npos ? text : text.substr(line_start + 1);
+    // The last two lines: ffmpeg often ends with a generic line ("Error initializing output
+    // stream 0:0 --") after the one with the reason ("...: No space left on device").
+    std::string message;
+    for (int lines = 0; lines < 2; ++lines) {
+        while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back())))
+            text.pop_back();
+        if (text.empty()) break;
+        const std::size_t line_start = text.find_last_of("\r\n");
+        const std::size_t begin = line_start == std::string::npos ? 0 : line_start + 1;
+        std::string line = text.substr(begin);
+        text.erase(begin);
+        while (!line.empty() && (line.back() == '-' || line.back() == ' '))
+            line.pop_back();
+        if (!line.empty()) message = message.empty() ? line : line + "; " + message;
+    }
+    return message;
 }
 
 void MovieEncoder::fail(const std::string& what) {

@@ -47,7 +47,7 @@ class MovieEncoder : public FrameSink {
     void close_pipe();
     int wait_for_ffmpeg(); // exit status, -1 when killed by a signal
     [[noreturn]] void fail(const std::string& what);
-    std::string ffmpeg_message() const; // the last line ffmpeg wrote to stderr
+    std::string ffmpeg_message() const; // the last two lines ffmpeg wrote to stderr, joined
 
     std::filesystem::path target_, temporary_;
     int width_, height_;

@@ -56,17 +56,19 @@ const char* const run_outputs =
     "                   balance total - external_work + dissipated), linear and angular\n"
     "                   momentum, max_rotation, contact, external_work, dissipated, and\n"
     "                   <probe>_ux/_uy/_uz per probe, at t = 0 and every output.interval\n"
-    "  summary.json     status (\"ok\"/\"failed\") and message, geometry, sizes, dt,\n"
-    "                   rotary inertia scaling and why, cost, energy error, a static\n"
-    "                   solve's convergence (\"static\"), and per probe its master, final\n"
-    "                   displacement, first peak and half period\n"
+    "  summary.json     status (\"ok\"/\"failed\"/\"interrupted\") and message, geometry,\n"
+    "                   sizes, dt, rotary inertia scaling and why, cost, energy error, a\n"
+    "                   static solve's convergence (\"static\"), and per probe its master,\n"
+    "                   final displacement, first peak and half period\n"
     "A scene with scene.static = true is solved for static equilibrium by dynamic\n"
     "relaxation (exit 3 when it does not converge within static.max_iterations).\n";
 
 const char* const exit_codes =
     "Exit codes: 0 ok, 2 bad input, 3 numerical failure (outputs up to it still\n"
-    "written), 1 internal error. A progress bar is drawn on stderr when it is a\n"
-    "terminal.\n";
+    "written), 130 / 143 stopped by SIGINT (Ctrl-C) / SIGTERM at the end of the\n"
+    "current step (outputs up to it written, status \"interrupted\"; a second signal\n"
+    "aborts at once, removing the temporary files), 1 internal error. A progress bar\n"
+    "is drawn on stderr when it is a terminal.\n";
 
 std::string run_usage() {
     return std::string("Usage: hmps run SCENE [--set KEY=VALUE]... [--until T] [--out DIR] "
@@ -100,8 +102,10 @@ std::string render_usage() {
                        "\n"
                        "Simulates the scene and writes one PNG per frame, DIR/frame_000000.png,\n"
                        "DIR/frame_000001.png, ... (each written to a temporary name and renamed;\n"
-                       "frame files of an earlier, longer render into DIR are removed), plus\n"
-                       "timeseries.csv and summary.json as `hmps run` does.\n"
+                       "frame files of an earlier, longer render into DIR are removed, also when\n"
+                       "the render is interrupted), plus timeseries.csv and summary.json as\n"
+                       "`hmps run` does. A second hmps writing the same DIR (or --out, --vtk) is\n"
+                       "refused.\n"
                        "\n") +
            frame_timing +
            "\n"
@@ -123,10 +127,11 @@ std::string record_usage() {
                        "preset veryfast) and needs an even width and height; .gif gets a palette\n"
                        "made from the whole movie, so ffmpeg holds every frame until the end\n"
                        "(W x H x 3 bytes a frame: 20 s at 1280x720 is 1.7 GB; keep GIFs small,\n"
-                       "e.g. --size 480x270). The movie is written to FILE.tmp and renamed\n"
-                       "onto FILE when ffmpeg finished cleanly, so a failed recording leaves an\n"
-                       "earlier movie untouched; after a numerical failure the movie up to it is\n"
-                       "kept. Also writes timeseries.csv and summary.json as `hmps run` does.\n"
+                       "e.g. --size 480x270). The movie is written to FILE.<pid>.<n>.tmp and\n"
+                       "renamed onto FILE when ffmpeg finished cleanly, so a failed recording\n"
+                       "leaves an earlier movie untouched; after a numerical failure or an\n"
+                       "interrupt the movie up to it is kept. Also writes timeseries.csv and\n"
+                       "summary.json as `hmps run` does.\n"
                        "ffmpeg is looked up on PATH; the environment variable HMPS_FFMPEG names\n"
                        "another program.\n"
                        "\n") +
@@ -155,8 +160,9 @@ std::string snapshot_usage() {
                "  -o, --output FILE  the image, a .png (required)\n"
                "  --size WxH       image size in pixels, 16..8192 each (default 1280x720)\n") +
            common_options + drawing_threads_option + quiet_help_options + "\n" +
-           "Exit codes: 0 ok, 2 bad input, 3 numerical failure before T (no image), 1\n"
-           "internal error.\n";
+           "Exit codes: 0 ok, 2 bad input (also a time T past scene.duration), 3 numerical\n"
+           "failure before T (no image), 130 / 143 stopped by SIGINT / SIGTERM before T (no\n"
+           "image), 1 internal error.\n";
 }
 
 } // namespace
@@ -182,8 +188,13 @@ std::string usage_text() {
            "  0  success\n"
            "  1  internal error (a bug, out of memory, or no off-screen OpenGL context)\n"
            "  2  bad input: scene file, --set override, command-line flag, output file or\n"
-           "     directory, missing or failing ffmpeg\n"
+           "     directory (unwritable, full, a directory where a file goes, or being written\n"
+           "     by another hmps), missing or failing ffmpeg\n"
            "  3  numerical failure detected during the run (outputs up to it are written)\n"
+           "  130, 143  stopped by SIGINT (Ctrl-C) or SIGTERM: the run ends at the end of the\n"
+           "     current step, its outputs written up to there (summary status \"interrupted\",\n"
+           "     the movie closed, frame and VTK series complete); a second signal aborts at\n"
+           "     once and removes the temporary files\n"
            "\n"
            "Scene files are TOML; scenes/README.md documents them.\n";
 }

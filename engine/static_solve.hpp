@@ -24,7 +24,7 @@ struct StaticSettings {
     double load_scale = 1.0;
     // Polled between Newton iterations and every few relaxation steps: true stops the solve
     // there with StaticResult::stopped (the front end's Ctrl-C; the engine knows no signals).
-    std::function<bool()> stop_requested;
+    std::function<bool()> stop_requested = {};
 };
 
 struct StaticResult {

@@ -4,13 +4,20 @@
 
 #include "app/cli.hpp"
 #include "app/errors.hpp"
+#include "app/output.hpp"
 #include "app/parameters.hpp"
 
 #include "render/image.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <sys/mount.h>
+#include <tuple>
+#include <unistd.h>
 
 using namespace hmps;
 using namespace hmps::test;
@@ -30,6 +37,61 @@ std::vector<std::string> csv_header(const std::string& csv) {
     }
     columns.push_back(column);
     return columns;
+}
+
+// Files in the directory whose name ends in ".tmp".
+long temporaries_in(const std::filesystem::path& directory) {
+    long count = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(directory))
+        count += entry.path().extension() == ".tmp";
+    return count;
+}
+
+// A tmpfs mounted on a directory for one test: small enough to fill, or read-only. The tests
+// run as root where mount(2) works; elsewhere mounted() is false and the test says it skipped.
+class ScratchMount {
+  public:
+    ScratchMount(const std::string& where, const std::string& options) : where_(where) {
+        std::filesystem::create_directories(where);
+        mounted_ = ::mount("tmpfs", where.c_str(), "tmpfs", 0, options.c_str()) == 0;
+        if (!mounted_) WARN("skipped: cannot mount a tmpfs (" << std::strerror(errno) << ")");
+    }
+    ~ScratchMount() {
+        if (mounted_) ::umount2(where_.c_str(), MNT_DETACH);
+    }
+    ScratchMount(const ScratchMount&) = delete;
+    ScratchMount& operator=(const ScratchMount&) = delete;
+    bool mounted() const { return mounted_; }
+    // Makes it read-only from now on (remount).
+    bool make_read_only() {
+        return ::mount("tmpfs", where_.c_str(), "tmpfs", MS_REMOUNT | MS_RDONLY, nullptr) == 0;
+    }
+
+  private:
+    std::string where_;
+    bool mounted_ = false;
+};
+
+// Takes every byte left on the file system of the directory.
+void fill_disk(const std::string& directory) {
+    std::FILE* filler = std::fopen((directory + "/filler").c_str(), "wb");
+    REQUIRE(filler);
+    const std::string block(4096, 'x');
+    while (std::fwrite(block.data(), 1, block.size(), filler) == block.size() &&
+           std::fflush(filler) == 0) {
+    }
+    std::fclose(filler);
+}
+
+// The command with a short cantilever's arguments and the extra ones.
+std::vector<std::string> cantilever_command(const std::string& command,
+                                            std::vector<std::string> extra) {
+    std::vector<std::string> arguments = {command, cantilever_path,    "--set",  "shell.spacing=1",
+                                          "--set", "render.samples=1", "--quiet"};
+    if (command != "run") arguments.insert(arguments.end(), {"--size", "64x48"});
+    if (command != "snapshot") arguments.insert(arguments.end(), {"--until", "0.3"});
+    arguments.insert(arguments.end(), extra.begin(), extra.end());
+    return arguments;
 }
 
 } // namespace
@@ -176,7 +238,7 @@ TEST_CASE("a short run exits 0 and writes a complete summary and timeseries", "[
     // t = 0 plus one row per output interval (1 s / 500, coarser than dt: one row per step).
     const long rows = std::count(csv.begin(), csv.end(), '\n') - 1;
     CHECK(rows == static_cast<long>(summary["steps"].number) + 1);
-    CHECK_FALSE(std::filesystem::exists(out + "/summary.json.tmp"));
+    CHECK(temporaries_in(out) == 0);
 }
 
 TEST_CASE("a quiet run prints nothing and the default output directory is out/<name>",
@@ -219,23 +281,142 @@ TEST_CASE("an output directory that cannot be created exits 2 before running", "
     CHECK_THAT(result.err, Contains("--out"));
 }
 
-TEST_CASE("a failed write leaves the earlier summary.json intact", "[cli][run]") {
+TEST_CASE("a full disk exits 2 naming the file and the reason, the earlier results intact",
+          "[cli][run][errors]") {
     ScratchDirectory directory;
     const std::string out = directory.file("result");
+    const ScratchMount disk(out, "size=64k");
+    if (!disk.mounted()) return;
     const std::vector<std::string> first = {"run",     cantilever_path, "--set", "shell.spacing=1",
-                                            "--until", "0.5",           "--out", out,
+                                            "--until", "0.05",          "--out", out,
                                             "--quiet"};
     REQUIRE(run_hmps(first).exit_code == 0);
     const std::string earlier_summary = read_text(out + "/summary.json");
     const std::string earlier_csv = read_text(out + "/timeseries.csv");
-    // The temporary name is taken by a directory, so writing the new summary must fail.
-    std::filesystem::create_directory(out + "/summary.json.tmp");
+    fill_disk(out);
     const CommandResult second = run_hmps({"run", cantilever_path, "--set", "shell.spacing=1",
                                            "--until", "1", "--out", out, "--quiet"});
     check_one_line_error(second);
-    CHECK_THAT(second.err, Contains("summary.json"));
+    CHECK_THAT(second.err, Contains(out + "/timeseries.csv") && Contains(std::strerror(ENOSPC)) &&
+                               Contains("untouched"));
     CHECK(read_text(out + "/summary.json") == earlier_summary);
     CHECK(read_text(out + "/timeseries.csv") == earlier_csv);
+    CHECK(temporaries_in(out) == 0);
+}
+
+TEST_CASE("frames, VTK files and a movie on a full disk exit 2 with the OS's reason",
+          "[cli][errors][render]") {
+    ScratchDirectory directory;
+    const std::string disk_path = directory.file("disk");
+    const ScratchMount disk(disk_path, "size=64k");
+    if (!disk.mounted()) return;
+    std::filesystem::create_directories(disk_path + "/frames");
+    std::filesystem::create_directories(disk_path + "/vtk");
+    fill_disk(disk_path);
+    const std::string out = directory.file("out");
+    for (const auto& [flag, command, target] :
+         {std::tuple{"--frames", "render", disk_path + "/frames"},
+          std::tuple{"--vtk", "run", disk_path + "/vtk"},
+          std::tuple{"-o", "record", disk_path + "/m.mp4"}}) {
+        DYNAMIC_SECTION(flag) {
+            const std::vector<std::string> extra = {flag, target, "--out", out};
+            const CommandResult result = run_hmps(cantilever_command(command, extra));
+            check_one_line_error(result);
+            CHECK_THAT(result.err, Contains(target) && Contains(std::strerror(ENOSPC)));
+            CHECK(temporaries_in(disk_path) == 0);
+            if (std::string(command) == "record") CHECK_FALSE(std::filesystem::exists(target));
+        }
+    }
+}
+
+TEST_CASE("an unwritable or impossible output place exits 2 at once with the OS's reason",
+          "[cli][errors]") {
+    ScratchDirectory directory;
+    write_text(directory.file("file"), "a regular file");
+    const std::string below_file = directory.file("file") + "/below";
+    const std::string read_only = directory.file("read_only");
+    ScratchMount mount(read_only, "size=64k");
+    const bool have_read_only = mount.mounted() && mount.make_read_only();
+    // named: the path the message names, the folder of an -o FILE that cannot be made.
+    struct Case {
+        std::string command, flag, target, named, reason, what;
+    };
+    std::vector<Case> cases;
+    for (const auto& [command, flag, name] :
+         {std::tuple{"run", "--out", "out"}, std::tuple{"render", "--frames", "frames"},
+          std::tuple{"run", "--vtk", "vtk"}, std::tuple{"record", "-o", "m.mp4"},
+          std::tuple{"snapshot", "-o", "s.png"}}) {
+        const bool file = std::string(flag) == "-o";
+        const auto place = [&](const std::string& folder, const std::string& reason,
+                               const std::string& what) {
+            return Case{command, flag, folder + "/" + name, file ? folder : folder + "/" + name,
+                        reason,  what};
+        };
+        cases.push_back(place(below_file, std::strerror(ENOTDIR), "under a regular file"));
+        cases.push_back(place("/proc/hmps_test", "", "in /proc"));
+        if (have_read_only)
+            cases.push_back(place(read_only, std::strerror(EROFS), "on a read-only mount"));
+    }
+    // An existing file where a directory must go, and an existing directory where a file must.
+    for (const auto& [command, flag] :
+         {std::pair{"run", "--out"}, std::pair{"render", "--frames"}, std::pair{"run", "--vtk"}})
+        cases.push_back({command, flag, directory.file("file"), directory.file("file"),
+                         std::strerror(ENOTDIR), "an existing file"});
+    for (const auto& [command, name] :
+         {std::pair{"record", "m.mp4"}, std::pair{"snapshot", "s.png"}}) {
+        std::filesystem::create_directories(directory.file(name));
+        cases.push_back({command, "-o", directory.file(name), directory.file(name),
+                         std::strerror(EISDIR), "an existing directory"});
+    }
+    for (const Case& c : cases) {
+        DYNAMIC_SECTION(c.command << " " << c.flag << " " << c.what) {
+            std::vector<std::string> extra = {c.flag, c.target};
+            if (c.flag != "--out" && c.command != "snapshot")
+                extra.insert(extra.end(), {"--out", directory.file("o")});
+            if (c.command == "snapshot") extra.insert(extra.end(), {"--time", "0.2"});
+            const CommandResult result = run_hmps(cantilever_command(c.command, extra));
+            check_one_line_error(result);
+            CHECK_THAT(result.err, Contains(c.flag + " " + c.named) && Contains(c.reason));
+            // At once: before the run, so no results either.
+            CHECK_FALSE(std::filesystem::exists(directory.file("o") + "/summary.json"));
+        }
+    }
+    CHECK(read_text(directory.file("file")) == "a regular file");
+}
+
+TEST_CASE("an output directory another hmps is writing is refused naming the process",
+          "[cli][errors]") {
+    ScratchDirectory directory;
+    const std::string out = directory.file("out");
+    prepare_output_directory(out); // this test process holds the lock, as a running hmps would
+    const CommandResult refused = run_hmps(cantilever_command("run", {"--out", out}));
+    check_one_line_error(refused);
+    CHECK_THAT(refused.err, Contains("--out " + out) && Contains("is being written by process " +
+                                                                 std::to_string(::getpid())));
+    CHECK_FALSE(std::filesystem::exists(out + "/summary.json"));
+    release_output_locks();
+    CHECK(run_hmps(cantilever_command("run", {"--out", out})).exit_code == 0);
+}
+
+TEST_CASE("refused at once: a snapshot past the scene's end, zero fps, size or threads",
+          "[cli][errors]") {
+    ScratchDirectory directory;
+    const std::string image = directory.file("s.png");
+    const CommandResult late =
+        run_hmps(cantilever_command("snapshot", {"--time", "1e6", "-o", image}));
+    check_one_line_error(late);
+    CHECK_THAT(late.err,
+               Contains("--time") && Contains("scene.duration") && Contains("allowed: 0.."));
+    CHECK_FALSE(std::filesystem::exists(image));
+    for (const auto& [flag, value, allowed] :
+         {std::tuple{"--fps", "0", "0 < x"}, std::tuple{"--size", "0x0", "16 <= x <= 8192"},
+          std::tuple{"--size", "8193x720", "16 <= x <= 8192"},
+          std::tuple{"--threads", "0", ">= 1"}}) {
+        const CommandResult result =
+            run_hmps(cantilever_command("record", {flag, value, "-o", directory.file("m.mp4")}));
+        check_one_line_error(result);
+        CHECK_THAT(result.err, Contains(flag) && Contains(allowed));
+    }
 }
 
 namespace {
@@ -405,10 +586,14 @@ struct StressRun {
 StressRun stress_run(ScratchDirectory& directory, const std::string& name,
                      const std::string& initial, std::vector<std::string> sets) {
     write_text(directory.file(name + ".toml"), cantilever_starting(initial));
-    std::vector<std::string> arguments = {"run",    directory.file(name + ".toml"),
-                                          "--out",  directory.file(name),
-                                          "--quiet", "--threads",
-                                          "1",      "--set",
+    std::vector<std::string> arguments = {"run",
+                                          directory.file(name + ".toml"),
+                                          "--out",
+                                          directory.file(name),
+                                          "--quiet",
+                                          "--threads",
+                                          "1",
+                                          "--set",
                                           "shell.spacing=1"};
     for (const std::string& set : sets)
         arguments.insert(arguments.end(), {"--set", set});
@@ -432,18 +617,19 @@ TEST_CASE("a random start runs bounded at 0.9 of the stable step and stops above
     CHECK(stable.summary["steps"].number == 2000);
     CHECK(stable.summary["energy_rel_error_max"].number < 0.25); // measured 0.16
 
-    const StressRun above = stress_run(directory, "above", random_start,
-                                       {"checks.energy_growth=1", "scene.duration=60",
-                                        "time.safety=1.2"});
+    const StressRun above =
+        stress_run(directory, "above", random_start,
+                   {"checks.energy_growth=1", "scene.duration=60", "time.safety=1.2"});
     CHECK(above.result.exit_code == 3);
-    CHECK_THAT(above.result.err, Contains("numerical failure") && Contains("time.safety (now 1.2)"));
+    CHECK_THAT(above.result.err,
+               Contains("numerical failure") && Contains("time.safety (now 1.2)"));
     CHECK(above.summary["steps"].number < 20); // an unstable step shows within a few steps
 
     // The small model's directors run past their bound too, but the step is the cause.
-    const StressRun small = stress_run(directory, "small", random_start,
-                                       {"checks.energy_growth=1", "scene.duration=60",
-                                        "time.safety=1.2", "model.rotations=small",
-                                        "output.interval=10"});
+    const StressRun small =
+        stress_run(directory, "small", random_start,
+                   {"checks.energy_growth=1", "scene.duration=60", "time.safety=1.2",
+                    "model.rotations=small", "output.interval=10"});
     CHECK(small.result.exit_code == 3);
     CHECK_THAT(small.result.err, Contains("time.safety (now 1.2)"));
     CHECK_THAT(small.result.err, !Contains("smaller load"));
@@ -456,13 +642,13 @@ TEST_CASE("a tip deflection of the order of the length stops `small` at its boun
     const std::string large = "[initial]\ntype = \"cantilever_mode\"\namplitude = 6.5\n";
     const StressRun small = stress_run(directory, "small", large, {"model.rotations=small"});
     CHECK(small.result.exit_code == 3);
-    CHECK_THAT(small.result.err, Contains("model.theta_max = 0.3") &&
-                                     Contains("model.rotations = \"finite\""));
+    CHECK_THAT(small.result.err,
+               Contains("model.theta_max = 0.3") && Contains("model.rotations = \"finite\""));
     const StressRun finite = stress_run(directory, "finite", large, {"model.rotations=finite"});
     INFO(finite.result.err);
     CHECK(finite.result.exit_code == 0);
     CHECK(finite.summary["probes"]["tip"]["first_peak"]["value"].number > 5.0); // measured 7.7 m
-    CHECK(finite.summary["energy_rel_error_max"].number < 0.01);               // measured 0.0033
+    CHECK(finite.summary["energy_rel_error_max"].number < 0.01);                // measured 0.0033
 }
 
 TEST_CASE("a checkerboard start and a 1e-4 thin plate with rotary scaling stay bounded",
@@ -475,9 +661,10 @@ TEST_CASE("a checkerboard start and a 1e-4 thin plate with rotary scaling stay b
     CHECK(checker.result.exit_code == 0);
     CHECK(checker.summary["energy_rel_error_max"].number < 0.1); // measured 0.050
 
-    const StressRun thin = stress_run(directory, "thin", random_start,
-                                      {"checks.energy_growth=1", "scene.duration=60",
-                                       "shell.thickness=0.001", "model.rotary_inertia_scaling=true"});
+    const StressRun thin =
+        stress_run(directory, "thin", random_start,
+                   {"checks.energy_growth=1", "scene.duration=60", "shell.thickness=0.001",
+                    "model.rotary_inertia_scaling=true"});
     INFO(thin.result.err);
     CHECK(thin.result.exit_code == 0);
     CHECK(thin.summary["rotary_inertia_scaling"].boolean);
@@ -487,7 +674,8 @@ TEST_CASE("a checkerboard start and a 1e-4 thin plate with rotary scaling stay b
 
 TEST_CASE("a checkerboard on a triangle mesh is an input error", "[cli][stability][errors]") {
     ScratchDirectory directory;
-    write_text(directory.file("square.obj"), "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n");
+    write_text(directory.file("square.obj"),
+               "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n");
     write_text(directory.file("mesh.toml"),
                "[shell]\ngeometry = \"mesh\"\nfile = \"square.obj\"\nthickness = 0.1\n"
                "[material]\nyoung = 1e6\npoisson = 0.3\ndensity = 1000.0\n"
@@ -495,8 +683,8 @@ TEST_CASE("a checkerboard on a triangle mesh is an input error", "[cli][stabilit
     const CommandResult result = run_hmps({"run", directory.file("mesh.toml"), "--until", "0.1",
                                            "--out", directory.file("out"), "--quiet"});
     check_one_line_error(result);
-    CHECK_THAT(result.err, Contains("initial.type = \"checkerboard\"") &&
-                               Contains("quadrilateral lattice"));
+    CHECK_THAT(result.err,
+               Contains("initial.type = \"checkerboard\"") && Contains("quadrilateral lattice"));
 }
 
 TEST_CASE("hmps run on a [solid] plate gives the solid engine's half period", "[cli][run][solid]") {

@@ -5,8 +5,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <sys/stat.h>
 
 using namespace hmps;
@@ -76,6 +78,15 @@ void check_one_line_error(const CommandResult& result) {
     CHECK(std::count(result.err.begin(), result.err.end(), '\n') == 1);
 }
 
+// Files ending in ".tmp" in the directory of the file.
+long temporaries_beside(const std::string& file) {
+    long count = 0;
+    for (const auto& entry :
+         std::filesystem::directory_iterator(std::filesystem::path(file).parent_path()))
+        count += entry.path().extension() == ".tmp";
+    return count;
+}
+
 // An earlier movie, and a check that a failed record left it as it was.
 class EarlierMovie {
   public:
@@ -84,7 +95,7 @@ class EarlierMovie {
     }
     void check_untouched() const {
         CHECK(read_text(path_) == content_);
-        CHECK_FALSE(std::filesystem::exists(path_ + ".tmp"));
+        CHECK(temporaries_beside(path_) == 0);
     }
 
   private:
@@ -104,7 +115,7 @@ TEST_CASE("hmps record makes an MP4 with one frame per frame time", "[movie]") {
     CHECK(stream.width == 320);
     CHECK(stream.height == 180);
     CHECK(stream.frames == 11); // t = 0, 0.1, ..., 1.0
-    CHECK_FALSE(std::filesystem::exists(movie + ".tmp"));
+    CHECK(temporaries_beside(movie) == 0);
     // The run outputs, as `hmps run` writes them.
     CHECK(parse_json(read_text(directory.file("out/summary.json")))["status"].string == "ok");
 }
@@ -170,4 +181,15 @@ TEST_CASE("a numerical failure during record keeps the movie up to it and exits 
     const VideoStream stream = probe(movie);
     CHECK(stream.frames >= 1);
     CHECK(stream.frames < 11);
+}
+
+TEST_CASE("a movie target that is a directory is refused before the run", "[movie][errors]") {
+    ScratchDirectory directory;
+    const std::string movie = directory.file("m.mp4");
+    std::filesystem::create_directory(movie);
+    const CommandResult result = short_record(directory, movie);
+    check_one_line_error(result);
+    CHECK_THAT(result.err, Contains("-o " + movie) && Contains(std::strerror(EISDIR)));
+    CHECK(std::filesystem::is_directory(movie));
+    CHECK_FALSE(std::filesystem::exists(directory.file("out/summary.json")));
 }

@@ -7,7 +7,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 using namespace hmps;
@@ -15,6 +17,14 @@ using namespace hmps::test;
 using Catch::Matchers::Contains;
 
 namespace {
+
+// Files in the directory whose name ends in ".tmp".
+long temporaries_in(const std::filesystem::path& directory) {
+    long count = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(directory))
+        count += entry.path().extension() == ".tmp";
+    return count;
+}
 
 RunSummary example_summary() {
     RunSummary s;
@@ -120,22 +130,57 @@ TEST_CASE("files are written completely and leave no temporaries", "[output]") {
     write_files(out, {{"a.txt", "first"}, {"b.txt", "second"}});
     CHECK(read_text((out / "a.txt").string()) == "first");
     CHECK(read_text((out / "b.txt").string()) == "second");
-    CHECK_FALSE(std::filesystem::exists(out / "a.txt.tmp"));
-    CHECK_FALSE(std::filesystem::exists(out / "b.txt.tmp"));
+    CHECK(temporaries_in(out) == 0);
 }
 
 TEST_CASE("a failed write replaces no file and leaves earlier results intact", "[output]") {
     ScratchDirectory directory;
     const auto out = directory.path();
     write_files(out, {{"timeseries.csv", "old csv"}, {"summary.json", "old json"}});
-    // A directory where the temporary must go makes that write fail, even for root.
-    std::filesystem::create_directory(out / "summary.json.tmp");
-    CHECK_THROWS_AS(write_files(out, {{"timeseries.csv", "new csv"}, {"summary.json", "new json"}}),
-                    InputError);
+    // A second name too long for the file system (255 bytes) fails after the first temporary
+    // was written, even for root.
+    const std::string too_long(250, 'x');
+    CHECK_THROWS_WITH(write_files(out, {{"timeseries.csv", "new csv"}, {too_long, "new json"}}),
+                      Contains(too_long) && Contains(std::strerror(ENAMETOOLONG)) &&
+                          Contains("untouched"));
     CHECK(read_text((out / "timeseries.csv").string()) == "old csv");
     CHECK(read_text((out / "summary.json").string()) == "old json");
-    CHECK_FALSE(std::filesystem::exists(out / "timeseries.csv.tmp"));
-    CHECK(std::filesystem::is_directory(out / "summary.json.tmp")); // not ours to remove
+    CHECK(temporaries_in(out) == 0);
+}
+
+TEST_CASE("a write onto an existing directory names it and the OS's reason", "[output]") {
+    ScratchDirectory directory;
+    const auto out = directory.path();
+    std::filesystem::create_directory(out / "summary.json");
+    write_text((out / "summary.json" / "inside").string(), "kept");
+    CHECK_THROWS_WITH(write_files(out, {{"summary.json", "new json"}}),
+                      Contains((out / "summary.json").string()) && Contains("cannot replace") &&
+                          Contains(std::strerror(EISDIR)));
+    CHECK(read_text((out / "summary.json" / "inside").string()) == "kept");
+    CHECK(temporaries_in(out) == 0);
+    CHECK_THROWS_WITH(check_output_file(out / "summary.json", "-o"),
+                      Contains("-o " + (out / "summary.json").string()) &&
+                          Contains(std::strerror(EISDIR)));
+    CHECK_NOTHROW(check_output_file(out / "new.png", "-o"));
+}
+
+TEST_CASE("summary.json says a run stopped by a signal is interrupted", "[output]") {
+    RunSummary s = example_summary();
+    s.ok = true;
+    s.message.clear();
+    CHECK(parse_json(summary_json(s))["status"].string == "ok");
+    s.interrupted = true;
+    CHECK(parse_json(summary_json(s))["status"].string == "interrupted");
+}
+
+TEST_CASE("an output directory this process locked again stays usable", "[output]") {
+    ScratchDirectory directory;
+    const auto out = directory.path() / "out";
+    prepare_output_directory(out);
+    CHECK_NOTHROW(prepare_output_directory(out, "--vtk")); // --out and --vtk the same folder
+    release_output_locks();
+    CHECK_NOTHROW(prepare_output_directory(out));
+    release_output_locks();
 }
 
 TEST_CASE("an output path that cannot be a directory is an input error", "[output]") {
