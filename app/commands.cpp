@@ -186,7 +186,10 @@ int execute_static(const CommandOptions& options, const Console& console, const 
     }
     facts.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     facts.end_time = run.state().time;
-    if (vtk) vtk->write(run.state().time, vtk_polydata(run.model(), run.state()));
+    if (vtk) {
+        vtk->write(run.state().time, vtk_polydata(run.model(), run.state()));
+        vtk->finish();
+    }
 
     const RunSummary summary = summarize_run(scene, run, facts);
     report_stop(summary, console);

@@ -15,6 +15,7 @@ RecordingStatistics record_frames(Session& session, const FrameSchedule& schedul
     EncoderThread encoder;
     const auto complete_outputs = [&] {
         if (outputs.images) encoder.submit([sink = outputs.images] { sink->finish(); });
+        if (outputs.vtk) encoder.submit([series = outputs.vtk] { series->finish(); });
         encoder.finish();
     };
     long long last_vtk_step = -1;

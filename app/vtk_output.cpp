@@ -194,4 +194,28 @@ void VtkSeries::write(double time, const std::string& text) {
     frames_ = std::move(frames);
 }
 
+void VtkSeries::finish() {
+    const std::string prefix = name_ + "_";
+    // The number of a frame file of this series ("<name>_000042.vtp"), or -1.
+    const auto frame_number = [&](const std::string& file) -> long long {
+        if (file.size() < prefix.size() + 6 + extension_.size() || !file.starts_with(prefix) ||
+            !file.ends_with(extension_))
+            return -1;
+        const std::string digits =
+            file.substr(prefix.size(), file.size() - prefix.size() - extension_.size());
+        if (digits.size() > 18 ||
+            !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+            return -1;
+        return std::stoll(digits);
+    };
+    std::error_code error;
+    std::vector<std::filesystem::path> stale;
+    for (const auto& entry : std::filesystem::directory_iterator(directory_, error))
+        if (frame_number(entry.path().filename().string()) >=
+            static_cast<long long>(frames_.size()))
+            stale.push_back(entry.path());
+    for (const std::filesystem::path& path : stale)
+        std::filesystem::remove(path, error);
+}
+
 } // namespace hmps

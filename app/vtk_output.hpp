@@ -45,6 +45,10 @@ class VtkSeries {
 
     // Writes the frame's file and the updated index, each atomically; InputError on failure.
     void write(double time, const std::string& text);
+    // After the last frame (of a finished, failed or interrupted run): removes frame files of
+    // this name numbered past the last one written, left by an earlier, longer run into the
+    // same directory, so the directory holds exactly the files the .pvd lists.
+    void finish();
 
     const std::filesystem::path& directory() const { return directory_; }
     std::size_t files() const { return frames_.size(); } // written so far

@@ -269,10 +269,15 @@ TEST_CASE("an interrupted render keeps a gapless frame folder without an earlier
             ScratchDirectory directory;
             const fs::path frames = directory.path() / "frames";
             const std::string vtk = directory.file("vtk");
-            // An earlier, longer render's frames, and a file that is no frame of ours.
+            // An earlier, longer render's frames and VTK files.
             fs::create_directories(frames);
-            for (long k = 0; k < 200; ++k)
+            fs::create_directories(vtk);
+            for (long k = 0; k < 200; ++k) {
                 write_text((frames / frame_file_name(k)).string(), "an earlier frame");
+                char name[64];
+                std::snprintf(name, sizeof name, "/cloth_drape_%06ld.vtp", k);
+                write_text(vtk + name, "an earlier VTK file");
+            }
             const std::string out = directory.file("out");
             Child child(cloth_arguments("render", {"--frames", frames.string(), "--size", "96x64",
                                                    "--vtk", vtk, "--out", out}),

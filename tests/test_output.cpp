@@ -4,6 +4,7 @@
 #include "app/errors.hpp"
 #include "app/json_writer.hpp"
 #include "app/output.hpp"
+#include "app/vtk_output.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -190,4 +191,24 @@ TEST_CASE("an output path that cannot be a directory is an input error", "[outpu
                       Contains("--out") && Contains("not a directory"));
     CHECK_THROWS_AS(prepare_output_directory(directory.path() / "plain_file" / "below"),
                     InputError);
+}
+
+TEST_CASE("a VTK series removes an earlier, longer series' files past its last one",
+          "[output][vtk]") {
+    ScratchDirectory directory;
+    const auto out = directory.path();
+    for (const char* name :
+         {"plate_000000.vtp", "plate_000001.vtp", "plate_000002.vtp", "plate_0000003.vtp",
+          "other_000005.vtp", "plate_000001.vtu", "plate_x00001.vtp"})
+        write_text((out / name).string(), "earlier");
+    VtkSeries series(out, "plate");
+    series.write(0.0, "frame 0");
+    series.finish();
+    CHECK(read_text((out / "plate_000000.vtp").string()) == "frame 0");
+    for (const char* name : {"plate_000001.vtp", "plate_000002.vtp", "plate_0000003.vtp"})
+        CHECK_FALSE(std::filesystem::exists(out / name));
+    // Files of another series, kind or name stay.
+    for (const char* name : {"other_000005.vtp", "plate_000001.vtu", "plate_x00001.vtp"})
+        CHECK(std::filesystem::exists(out / name));
+    CHECK_THAT(read_text((out / "plate.pvd").string()), Contains("plate_000000.vtp"));
 }
