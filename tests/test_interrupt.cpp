@@ -510,3 +510,49 @@ TEST_CASE("the static solvers stop at the next iteration when asked", "[interrup
         }
     }
 }
+
+TEST_CASE("an interrupted snapshot writes no picture and leaves no temporary",
+          "[interrupt][cli][render]") {
+    ScratchDirectory directory;
+    const std::string image = directory.file("late.png");
+    std::vector<std::string> arguments =
+        cloth_arguments("snapshot", {"--time", "2.5", "-o", image});
+    // snapshot takes no --until: the time is its end.
+    const auto until_flag = std::find(arguments.begin(), arguments.end(), "--until");
+    arguments.erase(until_flag, until_flag + 2);
+    Child child(arguments, directory);
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+    REQUIRE(child.running());
+    child.signal(SIGTERM, false);
+    CHECK(child.exit_code() == 143);
+    CHECK_THAT(child.err(), Contains("stopped by SIGTERM") && Contains("nothing written"));
+    CHECK_FALSE(exists(image));
+    CHECK(temporaries(directory.path()).empty());
+}
+
+TEST_CASE("an interrupted static solve writes its outputs with status interrupted",
+          "[interrupt][cli][static]") {
+    ScratchDirectory directory;
+    // The relaxation of a fine, thin beam to a tight tolerance takes far longer than the test.
+    std::string scene = replaced(static_beam_scene, "static = true",
+                                 "static = true\n[static]\nmethod = \"relaxation\"\n"
+                                 "tolerance = 1e-12\nmax_iterations = 100000000");
+    scene = replaced(scene, "spacing = 0.2", "spacing = 0.02");
+    scene = replaced(scene, "thickness = 0.4", "thickness = 0.01");
+    write_text(directory.file("beam.toml"), scene);
+    const std::string out = directory.file("out"), vtk = directory.file("vtk");
+    Child child({"run", directory.file("beam.toml"), "--out", out, "--vtk", vtk, "--quiet"},
+                directory);
+    REQUIRE(child.wait_until([&] { return exists(vtk + "/beam_000000.vtp"); }));
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    child.signal(SIGINT, true);
+    CHECK(child.exit_code() == 130);
+    const Json summary = parse_json(read_text(out + "/summary.json"));
+    CHECK(summary["status"].string == "interrupted");
+    CHECK_FALSE(summary["static"]["converged"].boolean);
+    CHECK(summary["static"]["iterations"].number > 0);
+    // The reference and the state reached, both listed.
+    CHECK(pvd_files(vtk + "/beam.pvd") ==
+          std::vector<std::string>{"beam_000000.vtp", "beam_000001.vtp"});
+    CHECK(temporaries(directory.path()).empty());
+}
