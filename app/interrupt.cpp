@@ -30,6 +30,37 @@ constexpr int child_slots = 8;
 std::atomic<pid_t> children[child_slots];
 static_assert(std::atomic<pid_t>::is_always_lock_free);
 
+constexpr int series_slots = 4;
+struct SeriesSlot {
+    std::atomic<int> state{free_slot};
+    char prefix[PATH_MAX] = {}; // "<directory>/<prefix>"
+    char suffix[32] = {};
+    std::atomic<long long> first_stale{0};
+    long long highest_earlier = -1;
+};
+SeriesSlot series[series_slots];
+
+// "<prefix>NNNNNN<suffix>" into path (PATH_MAX + 64 bytes), with no library call that is not
+// async-signal-safe.
+void series_file(const SeriesSlot& slot, long long number, char* path) {
+    std::size_t length = 0;
+    for (const char* c = slot.prefix; *c; ++c)
+        path[length++] = *c;
+    char digits[24];
+    int count = 0;
+    do {
+        digits[count++] = static_cast<char>('0' + number % 10);
+        number /= 10;
+    } while (number > 0);
+    for (int pad = count; pad < 6; ++pad)
+        path[length++] = '0';
+    while (count > 0)
+        path[length++] = digits[--count];
+    for (const char* c = slot.suffix; *c; ++c)
+        path[length++] = *c;
+    path[length] = '\0';
+}
+
 // A second signal while the first is being honoured: no more waiting for the end of a step.
 [[noreturn]] void abort_now(int signal) {
     for (std::atomic<pid_t>& child : children) {
@@ -38,6 +69,14 @@ static_assert(std::atomic<pid_t>::is_always_lock_free);
     }
     for (CleanupSlot& slot : cleanup)
         if (slot.state.load(std::memory_order_acquire) == ready) ::unlink(slot.path);
+    char path[PATH_MAX + 64];
+    for (SeriesSlot& slot : series) {
+        if (slot.state.load(std::memory_order_acquire) != ready) continue;
+        for (long long n = slot.first_stale.load(); n <= slot.highest_earlier; ++n) {
+            series_file(slot, n, path);
+            ::unlink(path);
+        }
+    }
     static const char message[] = "\nhmps: aborted by a second signal; temporary files removed\n";
     [[maybe_unused]] const ssize_t written = ::write(STDERR_FILENO, message, sizeof message - 1);
     ::_exit(128 + signal);
@@ -120,6 +159,33 @@ AbortKill::AbortKill(pid_t child) {
 
 AbortKill::~AbortKill() {
     if (slot_ >= 0) children[slot_].store(0, std::memory_order_release);
+}
+
+AbortSeriesCleanup::AbortSeriesCleanup(const std::filesystem::path& directory,
+                                       const std::string& prefix, const std::string& suffix,
+                                       long long highest_earlier) {
+    const std::string start = (directory / prefix).native();
+    if (highest_earlier < 0 || start.size() >= PATH_MAX || suffix.size() >= sizeof series[0].suffix)
+        return;
+    for (int s = 0; s < series_slots; ++s) {
+        int expected = free_slot;
+        if (!series[s].state.compare_exchange_strong(expected, filling)) continue;
+        std::memcpy(series[s].prefix, start.c_str(), start.size() + 1);
+        std::memcpy(series[s].suffix, suffix.c_str(), suffix.size() + 1);
+        series[s].first_stale.store(0);
+        series[s].highest_earlier = highest_earlier;
+        series[s].state.store(ready, std::memory_order_release);
+        slot_ = s;
+        return;
+    }
+}
+
+AbortSeriesCleanup::~AbortSeriesCleanup() {
+    if (slot_ >= 0) series[slot_].state.store(free_slot, std::memory_order_release);
+}
+
+void AbortSeriesCleanup::written(long long count) {
+    if (slot_ >= 0) series[slot_].first_stale.store(count, std::memory_order_release);
 }
 
 std::filesystem::path temporary_path(const std::filesystem::path& target) {

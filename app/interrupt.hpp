@@ -63,6 +63,24 @@ class AbortKill {
     int slot_ = -1;
 };
 
+// A numbered file series ("<directory>/<prefix>NNNNNN<suffix>", at least six digits) the abort
+// of a second signal trims: it unlinks the files numbered from the count written so far up to
+// the highest number found before this run wrote any, so an aborted render leaves frames
+// 0..n-1 and none of an earlier, longer render's.
+class AbortSeriesCleanup {
+  public:
+    AbortSeriesCleanup(const std::filesystem::path& directory, const std::string& prefix,
+                       const std::string& suffix, long long highest_earlier);
+    ~AbortSeriesCleanup();
+    AbortSeriesCleanup(const AbortSeriesCleanup&) = delete;
+    AbortSeriesCleanup& operator=(const AbortSeriesCleanup&) = delete;
+    // Files 0..count-1 are this run's, complete under their final names.
+    void written(long long count);
+
+  private:
+    int slot_ = -1;
+};
+
 // A temporary name next to target, unique to this process and call:
 // "<name>.<pid>.<counter>.tmp", so concurrent writers of one target never share a file.
 std::filesystem::path temporary_path(const std::filesystem::path& target);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "frame_sink.hpp"
+#include "interrupt.hpp"
 
 #include <filesystem>
 #include <string>
@@ -22,13 +23,16 @@ class PngFrames : public FrameSink {
 
     void write(const render::Image& frame) override;
     // Removes frame files numbered past the last one written, left by an earlier, longer
-    // render into the same directory, so the directory holds exactly this sequence.
+    // render into the same directory, so the directory holds exactly this sequence (also after
+    // an interrupt; an abort by a second signal does it from the signal handler).
     void finish() override;
 
   private:
     std::filesystem::path directory_;
     int compression_level_;
     long long written_ = 0;
+    // An abort by a second signal removes the earlier frames past the last one written.
+    AbortSeriesCleanup abort_cleanup_;
 };
 
 } // namespace hmps

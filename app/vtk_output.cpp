@@ -181,8 +181,50 @@ std::string vtk_collection(const std::vector<VtkFrame>& frames) {
     return text;
 }
 
+namespace {
+
+// The number of a frame file "<prefix>000042<extension>", or -1.
+long long series_number(const std::string& file, const std::string& prefix,
+                        const std::string& extension) {
+    if (file.size() < prefix.size() + 6 + extension.size() || !file.starts_with(prefix) ||
+        !file.ends_with(extension))
+        return -1;
+    const std::string digits =
+        file.substr(prefix.size(), file.size() - prefix.size() - extension.size());
+    if (digits.size() > 18 ||
+        !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+        return -1;
+    return std::stoll(digits);
+}
+
+// The series' files in the directory, with their numbers.
+std::vector<std::pair<long long, std::filesystem::path>>
+series_files(const std::filesystem::path& directory, const std::string& prefix,
+             const std::string& extension) {
+    std::vector<std::pair<long long, std::filesystem::path>> files;
+    std::error_code error;
+    for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
+        const long long number = series_number(entry.path().filename().string(), prefix, extension);
+        if (number >= 0) files.emplace_back(number, entry.path());
+    }
+    return files;
+}
+
+long long highest_number(const std::filesystem::path& directory, const std::string& prefix,
+                         const std::string& extension) {
+    long long highest = -1;
+    for (const auto& [number, path] : series_files(directory, prefix, extension))
+        highest = std::max(highest, number);
+    return highest;
+}
+
+} // namespace
+
 VtkSeries::VtkSeries(std::filesystem::path directory, std::string name, std::string extension)
-    : directory_(std::move(directory)), name_(std::move(name)), extension_(std::move(extension)) {}
+    : directory_(std::move(directory)), name_(std::move(name)), extension_(std::move(extension)),
+      abort_cleanup_(std::make_unique<AbortSeriesCleanup>(
+          directory_, name_ + "_", extension_,
+          highest_number(directory_, name_ + "_", extension_))) {}
 
 void VtkSeries::write(double time, const std::string& text) {
     char file[64];
@@ -192,30 +234,13 @@ void VtkSeries::write(double time, const std::string& text) {
     write_files(directory_,
                 {{frames.back().file, text}, {collection_file(), vtk_collection(frames)}});
     frames_ = std::move(frames);
+    abort_cleanup_->written(static_cast<long long>(frames_.size()));
 }
 
 void VtkSeries::finish() {
-    const std::string prefix = name_ + "_";
-    // The number of a frame file of this series ("<name>_000042.vtp"), or -1.
-    const auto frame_number = [&](const std::string& file) -> long long {
-        if (file.size() < prefix.size() + 6 + extension_.size() || !file.starts_with(prefix) ||
-            !file.ends_with(extension_))
-            return -1;
-        const std::string digits =
-            file.substr(prefix.size(), file.size() - prefix.size() - extension_.size());
-        if (digits.size() > 18 ||
-            !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
-            return -1;
-        return std::stoll(digits);
-    };
     std::error_code error;
-    std::vector<std::filesystem::path> stale;
-    for (const auto& entry : std::filesystem::directory_iterator(directory_, error))
-        if (frame_number(entry.path().filename().string()) >=
-            static_cast<long long>(frames_.size()))
-            stale.push_back(entry.path());
-    for (const std::filesystem::path& path : stale)
-        std::filesystem::remove(path, error);
+    for (const auto& [number, path] : series_files(directory_, name_ + "_", extension_))
+        if (number >= static_cast<long long>(frames_.size())) std::filesystem::remove(path, error);
 }
 
 } // namespace hmps

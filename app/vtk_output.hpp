@@ -10,7 +10,10 @@
 #include "engine/solid_step.hpp"
 #include "engine/state.hpp"
 
+#include "interrupt.hpp"
+
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -58,6 +61,8 @@ class VtkSeries {
     std::filesystem::path directory_;
     std::string name_, extension_;
     std::vector<VtkFrame> frames_;
+    // An abort by a second signal removes an earlier series' files past the last one listed.
+    std::unique_ptr<AbortSeriesCleanup> abort_cleanup_;
 };
 
 } // namespace hmps

@@ -556,3 +556,41 @@ TEST_CASE("an interrupted static solve writes its outputs with status interrupte
           std::vector<std::string>{"beam_000000.vtp", "beam_000001.vtp"});
     CHECK(temporaries(directory.path()).empty());
 }
+
+TEST_CASE("a render aborted by a second signal keeps a gapless frame folder and VTK series",
+          "[interrupt][cli][render]") {
+    ScratchDirectory directory;
+    const fs::path frames = directory.path() / "frames";
+    const std::string vtk = directory.file("vtk");
+    fs::create_directories(frames);
+    fs::create_directories(vtk);
+    for (long k = 0; k < 200; ++k) {
+        write_text((frames / frame_file_name(k)).string(), "an earlier frame");
+        char name[64];
+        std::snprintf(name, sizeof name, "/cloth_drape_%06ld.vtp", k);
+        write_text(vtk + name, "an earlier VTK file");
+    }
+    // Large frames: after the first signal the queued ones take long to encode, so the second
+    // signal comes while the clean stop is still under way.
+    Child child(cloth_arguments("render", {"--frames", frames.string(), "--size", "2048x2048",
+                                           "--vtk", vtk, "--out", directory.file("out")}),
+                directory);
+    REQUIRE(child.wait_until([&] { return is_png((frames / frame_file_name(2)).string()); }));
+    child.signal(SIGINT, true);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    child.signal(SIGINT, true);
+    CHECK(child.exit_code() == 130);
+    CHECK_THAT(child.err(), Contains("aborted by a second signal"));
+    const std::vector<long> numbers = frame_numbers(frames);
+    REQUIRE(numbers.size() >= 3);
+    for (std::size_t k = 0; k < numbers.size(); ++k) {
+        CHECK(numbers[k] == static_cast<long>(k));
+        CHECK(is_png((frames / frame_file_name(static_cast<long>(k))).string()));
+    }
+    std::vector<std::string> written;
+    for (const auto& entry : fs::directory_iterator(vtk))
+        if (entry.path().extension() == ".vtp") written.push_back(entry.path().filename().string());
+    std::sort(written.begin(), written.end());
+    CHECK(pvd_files(vtk + "/cloth_drape.pvd") == written);
+    CHECK(temporaries(directory.path()).empty());
+}
