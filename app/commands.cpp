@@ -3,6 +3,7 @@
 #include "changes_log.hpp"
 #include "checkpoint.hpp"
 #include "errors.hpp"
+#include "interrupt.hpp"
 #include "movie_encoder.hpp"
 #include "number_format.hpp"
 #include "output.hpp"
@@ -53,12 +54,13 @@ std::unique_ptr<VtkSeries> vtk_series(const CommandOptions& options, const Sessi
 
 // The parent directory of an -o FILE, created like an output directory.
 void prepare_parent_directory(const fs::path& file) {
-    prepare_output_directory(file.has_parent_path() ? file.parent_path() : fs::path("."), "-o");
+    prepare_output_directory(file.has_parent_path() ? file.parent_path() : fs::path("."), "-o",
+                             DirectoryWriters::shared);
 }
 
-// Runs the frame loop with a progress bar. A numerical failure ends it after the outputs up
-// to it were completed; the session keeps the failure for the summary, and only a loop that
-// ran to the end returns statistics.
+// Runs the frame loop with a progress bar. A numerical failure or an interrupt ends it after
+// the outputs up to it were completed; the session keeps the failure for the summary, and only
+// a loop that ran to the end returns statistics.
 std::optional<RecordingStatistics> record(Session& session, const FrameSchedule& schedule,
                                           const FrameOutputs& outputs, const Console& console) {
     ProgressBar progress(console.err, session.end_time(), console.progress);
@@ -66,9 +68,25 @@ std::optional<RecordingStatistics> record(Session& session, const FrameSchedule&
     try {
         statistics = record_frames(session, schedule, session.end_time(), outputs, progress);
     } catch (const NumericalFailure&) {
+    } catch (const Interrupted&) {
     }
     progress.finish();
     return statistics;
+}
+
+// 0, 3 for a numerical failure, 128 + the signal for an interrupted run.
+int exit_code(const RunSummary& summary) {
+    if (summary.interrupted) return interrupted_exit_code();
+    return summary.ok ? exit_ok : exit_numerical_failure;
+}
+
+// The stderr lines for a run that did not reach its end.
+void report_stop(const RunSummary& summary, const Console& console) {
+    if (!summary.ok) console.err << "hmps: numerical failure: " << summary.message << "\n";
+    if (summary.interrupted)
+        console.err << "hmps: " << interrupt_text()
+                    << " at t = " << format_number(summary.time_reached) << " s (step "
+                    << summary.steps << "); outputs written up to there\n";
 }
 
 // Writes timeseries.csv and summary.json, reports a failure and prints the summary, what was
@@ -76,15 +94,15 @@ std::optional<RecordingStatistics> record(Session& session, const FrameSchedule&
 int finish_run(const Session& session, const fs::path& directory, const CommandOptions& options,
                const Console& console, const std::string& recorded, const VtkSeries* vtk) {
     const RunSummary summary = session.summary();
-    if (!summary.ok) console.err << "hmps: numerical failure: " << summary.message << "\n";
+    report_stop(summary, console);
     session.write_run_outputs(directory);
-    if (options.quiet) return summary.ok ? exit_ok : exit_numerical_failure;
+    if (options.quiet) return exit_code(summary);
     console.out << summary_text(summary) << recorded;
     if (vtk)
         console.out << "  " << vtk->files() << " VTK files and "
                     << (vtk->directory() / vtk->collection_file()).string() << "\n";
     console.out << "  outputs in " << directory.string() << "\n";
-    return summary.ok ? exit_ok : exit_numerical_failure;
+    return exit_code(summary);
 }
 
 std::string frames_text(const RecordingStatistics& statistics, const std::string& where) {
@@ -124,7 +142,10 @@ int execute_static(const CommandOptions& options, const Console& console, const 
     } catch (const NumericalFailure&) {
         // Kept by the session for the summary.
     }
-    if (vtk) vtk->write(static_solution_time(session), session.vtk_text());
+    if (vtk) {
+        vtk->write(static_solution_time(session), session.vtk_text());
+        vtk->finish();
+    }
     return finish_run(session, directory, options, console, "", vtk.get());
 }
 
@@ -144,6 +165,14 @@ struct SavedRun {
     CheckpointIdentity identity;
     fs::path last() const { return directory / entries.back().file; }
 };
+
+// A snapshot shows a state of the run, which ends at `end`.
+void require_snapshot_time(double time, double end, const std::string& what) {
+    if (time > end)
+        throw InputError("--time: " + format_number(time) + " s is beyond the end of " + what +
+                         "; allowed: 0.." + format_number(end) +
+                         ", or a longer run with --set scene.duration=" + format_number(time));
+}
 
 SavedRun open_saved_run(const CommandOptions& options, const std::string& given,
                         const std::string& flag) {
@@ -306,6 +335,13 @@ int execute_snapshot(const CommandOptions& options, const Console& console) {
     const std::unique_ptr<Session> opened =
         open_session(options, time > 0.0 ? std::optional<double>(time) : std::nullopt);
     Session& session = *opened;
+    if (options.from)
+        require_snapshot_time(time, session.end_time(),
+                              "the saved run (t = " + format_number(session.end_time()) + " s)");
+    else
+        require_snapshot_time(time, session.scene().duration,
+                              session.scene().file + " (scene.duration = " +
+                                  format_number(session.scene().duration) + " s)");
     prepare_parent_directory(*options.output);
     // A static scene shows its reference at t = 0 and its solution at any later time.
     bool reached = true;
@@ -326,6 +362,7 @@ int execute_snapshot(const CommandOptions& options, const Console& console) {
     } else if (time > 0.0) {
         reached = record(session, every(time / progress_slices, time), {}, console).has_value();
     }
+    throw_if_interrupted(); // no picture: the state at T was not reached
     if (!reached) {
         console.err << "hmps: numerical failure: " << session.failure() << "\n";
         return exit_numerical_failure;

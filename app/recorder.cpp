@@ -2,6 +2,7 @@
 
 #include "encoder_thread.hpp"
 #include "errors.hpp"
+#include "interrupt.hpp"
 
 #include <chrono>
 
@@ -14,11 +15,13 @@ RecordingStatistics record_frames(Session& session, const FrameSchedule& schedul
     EncoderThread encoder;
     const auto complete_outputs = [&] {
         if (outputs.images) encoder.submit([sink = outputs.images] { sink->finish(); });
+        if (outputs.vtk) encoder.submit([series = outputs.vtk] { series->finish(); });
         encoder.finish();
     };
     long long last_vtk_step = -1;
     try {
         for (long long frame = 0; frame < schedule.count; ++frame) {
+            throw_if_interrupted(); // also between frames that show the same step
             session.advance_to(schedule.time(frame));
             if (outputs.images)
                 encoder.submit(
@@ -36,6 +39,9 @@ RecordingStatistics record_frames(Session& session, const FrameSchedule& schedul
         session.advance_to(end_time);
         session.check();
     } catch (const NumericalFailure&) {
+        complete_outputs();
+        throw;
+    } catch (const Interrupted&) {
         complete_outputs();
         throw;
     }

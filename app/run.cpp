@@ -2,6 +2,7 @@
 
 #include "archive.hpp"
 #include "errors.hpp"
+#include "interrupt.hpp"
 #include "number_format.hpp"
 
 #include "engine/diagnostics.hpp"

@@ -4,6 +4,7 @@
 // its engine step and its column table.
 #pragma once
 
+#include "interrupt.hpp"
 #include "run_schedule.hpp"
 #include "scene_setup.hpp"
 #include "timeseries.hpp"
@@ -169,6 +170,7 @@ template <class Body>
 void advance_run_to_step(Body& body, RunRecord& record, long long end_step, long long max_chunk) {
     if (record.take_initial_check()) body.check();
     while (body.state().step < end_step) {
+        throw_if_interrupted(); // between engine calls, with every step so far recorded
         const long long count =
             record.steps_to_next_event(body.state().step, body.state().time, end_step, max_chunk);
         body.step_engine(count);

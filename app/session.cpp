@@ -3,6 +3,7 @@
 #include "errors.hpp"
 #include "live_parameters.hpp"
 #include "number_format.hpp"
+#include "interrupt.hpp"
 #include "output.hpp"
 #include "overrides.hpp"
 #include "scene_setup.hpp"
@@ -152,13 +153,19 @@ const std::vector<Probe>& Session::probes() const {
 template <class Action> void Session::guarded(Action action) {
     if (!failure_.empty()) throw NumericalFailure(failure_);
     const auto start = std::chrono::steady_clock::now();
+    const auto add_time = [&] {
+        stepping_seconds_ +=
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
     try {
         action();
     } catch (const NumericalFailure& failure) {
         failure_ = failure.what();
+    } catch (const Interrupted&) {
+        add_time();
+        throw;
     }
-    stepping_seconds_ +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    add_time();
     if (!failure_.empty()) throw NumericalFailure(failure_);
 }
 
@@ -178,7 +185,7 @@ void Session::advance_to_step(long long end_step) {
         const auto advance_run = [stop](auto& run) { run.advance_to_step(stop); };
         try {
             guarded([&] { std::visit(advance_run, run_); });
-        } catch (const NumericalFailure&) {
+        } catch (...) { // a numerical failure or an interrupt: the steps made still count
             steps_taken_ += steps() - before;
             throw;
         }
@@ -221,9 +228,11 @@ void Session::solve_static() {
     solve.tolerance = scene_.static_tolerance;
     solve.max_steps = scene_.static_max_iterations;
     solve.load_steps = scene_.static_load_steps;
+    solve.stop_requested = [] { return interrupt_requested(); };
     guarded([&] {
         static_result_ = run.solve_static(solve, scene_.static_method, scene_.static_linear);
-        if (!static_result_->converged)
+        // An interrupted solve is reported as interrupted (summary()), not as a failure.
+        if (!static_result_->converged && !static_result_->stopped)
             throw NumericalFailure(static_failure(*static_result_, scene_));
     });
 }
@@ -415,6 +424,7 @@ RunSummary Session::summary() const {
     facts.steps_taken = steps_taken_;
     facts.threads = omp_get_max_threads();
     facts.failure = failure_;
+    facts.interrupted = interrupt_requested();
     facts.relaxation = static_result_;
     facts.static_tolerance = scene_.static_tolerance;
     facts.static_linear = scene_.static_linear;

@@ -21,6 +21,7 @@ void fill_common(RunSummary& summary, const Scene& scene, const RunRecord& recor
     summary.scene = scene.name;
     summary.ok = facts.failure.empty();
     summary.message = facts.failure;
+    summary.interrupted = facts.interrupted;
     summary.steps = steps;
     summary.dt = record.settings().dt;
     summary.dt_stable = facts.dt_stable;
@@ -117,7 +118,11 @@ RunSummary summarize_run(const Scene& scene, const SolidRun& run, const RunFacts
 }
 
 std::string summary_text(const RunSummary& s) {
-    std::string text = s.scene + ": " + (s.ok ? "ok" : "FAILED: " + s.message) + "\n";
+    std::string text = s.scene + ": " +
+                       (s.interrupted ? "interrupted"
+                        : s.ok        ? "ok"
+                                      : "FAILED: " + s.message) +
+                       "\n";
     const std::string cells =
         s.geometry == "rectangle"
             ? ", " + std::to_string(s.cells[0]) + " x " + std::to_string(s.cells[1]) + " cells"

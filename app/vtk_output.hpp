@@ -10,7 +10,10 @@
 #include "engine/solid_step.hpp"
 #include "engine/state.hpp"
 
+#include "interrupt.hpp"
+
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -45,6 +48,10 @@ class VtkSeries {
 
     // Writes the frame's file and the updated index, each atomically; InputError on failure.
     void write(double time, const std::string& text);
+    // After the last frame (of a finished, failed or interrupted run): removes frame files of
+    // this name numbered past the last one written, left by an earlier, longer run into the
+    // same directory, so the directory holds exactly the files the .pvd lists.
+    void finish();
 
     const std::filesystem::path& directory() const { return directory_; }
     std::size_t files() const { return frames_.size(); } // written so far
@@ -54,6 +61,8 @@ class VtkSeries {
     std::filesystem::path directory_;
     std::string name_, extension_;
     std::vector<VtkFrame> frames_;
+    // An abort by a second signal removes an earlier series' files past the last one listed.
+    std::unique_ptr<AbortSeriesCleanup> abort_cleanup_;
 };
 
 } // namespace hmps
