@@ -338,7 +338,7 @@ int execute_snapshot(const CommandOptions& options, const Console& console) {
     if (options.from)
         require_snapshot_time(time, session.end_time(),
                               "the saved run (t = " + format_number(session.end_time()) + " s)");
-    else
+    else if (!session.scene().static_solve) // any T > 0 shows a static solution
         require_snapshot_time(time, session.scene().duration,
                               session.scene().file + " (scene.duration = " +
                                   format_number(session.scene().duration) + " s)");

@@ -167,7 +167,10 @@ TEST_CASE("hmps snapshot writes one PNG of the state at T", "[cli][render]") {
     const render::Image decoded = read_png(image);
     CHECK(decoded.width == 80);
     CHECK(decoded.height == 60);
-    CHECK_FALSE(std::filesystem::exists(image + ".tmp"));
+    // No temporary (NAME.<pid>.<n>.tmp) is left beside the picture.
+    for (const auto& entry :
+         std::filesystem::directory_iterator(std::filesystem::path(image).parent_path()))
+        CHECK(entry.path().extension() != ".tmp");
 
     const std::string initial = directory.file("initial.png");
     REQUIRE(run_hmps({"snapshot", cantilever_path, "--set", "shell.spacing=1", "--time", "0",
