@@ -9,6 +9,19 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra)
 
+option(HMPS_WERROR "Treat compiler warnings as errors" OFF)
+if(HMPS_WERROR)
+  add_compile_options(-Werror)
+endif()
+# A comma-separated list of sanitizers for every target, e.g. address,undefined (scripts/test
+# --sanitize builds build-san with it). Off by default: the suite runs several times slower.
+set(HMPS_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize=...), e.g. address,undefined")
+if(HMPS_SANITIZE)
+  add_compile_options(-fsanitize=${HMPS_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${HMPS_SANITIZE})
+endif()
+
 find_package(OpenMP REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
