@@ -225,7 +225,14 @@ class TableReader {
     std::array<double, 3> direction(std::string_view path, std::string_view only_for = {}) {
         std::array<double, 3> v = vector<3>(path, only_for);
         const double length = std::hypot(v[0], v[1], v[2]);
-        if (!(length > 0.0)) fail(path, "is zero", allowed_values(key_spec(keys_, path, only_for)));
+        // Shorter, the length itself is rounded to a few bits and the squares of the
+        // components underflow: rotate_axis = [5e-324, 5e-324, 5e-324] normalised to a
+        // vector 0.87 long, and the placement "rotation" built from it shrank the shell.
+        constexpr double shortest = 1e-150;
+        if (!(length >= shortest))
+            fail(path, length > 0.0 ? "is too short to give a direction (length below 1e-150)"
+                                    : "is zero",
+                 allowed_values(key_spec(keys_, path, only_for)));
         for (double& component : v)
             component /= length;
         return v;

@@ -20,6 +20,9 @@
 #include <type_traits>
 #include <variant>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 namespace hmps {
 namespace {
 
@@ -275,6 +278,106 @@ void apply_initial_condition(const Scene& scene, const ShellGeometry& geometry, 
         scene.initial);
 }
 
+// Bytes a run needs per master, measured (peak resident size over masters, bench machine):
+// 3.2 kB for a small-rotation shell, 5.0 kB for a finite-rotation cloth with self-contact,
+// damping and hourglass control, 2.3 kB for a solid; a Newton or linear static solve keeps a
+// sparse LU factor, 100 kB per master at 1 800 and 7 200 masters (scordelis_lo). Rounded up.
+constexpr double bytes_per_master_dynamic = 8e3;
+constexpr double bytes_per_master_factorised = 160e3;
+
+// The memory a scene may use: the machine's physical memory, or the process's address-space
+// limit (setrlimit RLIMIT_AS) when that is lower.
+double usable_memory_bytes() {
+    double bytes = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) *
+                   static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+    rlimit limit{};
+    if (::getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
+        bytes = std::min(bytes, static_cast<double>(limit.rlim_cur));
+    return bytes;
+}
+
+// Refuses, before anything is allocated, a lattice with more masters than the engine indexes
+// (max_masters) or than fit in memory. keys names what sets the count.
+void refuse_oversized(const Scene& scene, const std::string& keys, double masters,
+                      bool factorised) {
+    const double per_master = factorised ? bytes_per_master_factorised : bytes_per_master_dynamic;
+    const double memory = usable_memory_bytes();
+    const double allowed =
+        std::min(static_cast<double>(max_masters), std::floor(memory / per_master));
+    if (std::isnan(masters) || masters <= allowed) return; // a NaN count: the builder says why
+    throw InputError(
+        scene.file + ": " + keys + ": a lattice of " + format_number(masters, "%.3g") +
+        " masters, which would need about " + format_number(masters * per_master / 1e9, "%.3g") +
+        " GB at " + format_number(per_master / 1e3, "%.3g") + " kB per master" +
+        (factorised ? " (a static solve's sparse factor)" : "") + "; allowed: at most " +
+        format_number(allowed, "%.0f") + " masters (" + format_number(memory / 1e9, "%.3g") +
+        " GB of memory here; never more than " + std::to_string(max_masters) + ")");
+}
+
+// The master count of a shell scene's lattice, counted before it is built; meshes are
+// counted by make_mesh() once read.
+void refuse_oversized_shell(const Scene& scene) {
+    const bool factorised =
+        scene.static_solve && (scene.static_linear || scene.static_method == StaticMethod::newton);
+    try {
+        switch (scene.shell.kind) {
+        case GeometryKind::rectangle:
+            refuse_oversized(scene, "shell.size and shell.spacing",
+                             rectangle_master_count(rectangle_spec(scene)), factorised);
+            return;
+        case GeometryKind::cylinder:
+            refuse_oversized(scene, "shell.radius, shell.length, shell.angle and shell.spacing",
+                             cylinder_master_count({.radius = scene.shell.radius,
+                                                    .length = scene.shell.length,
+                                                    .angle = scene.shell.angle,
+                                                    .spacing = scene.spacing}),
+                             factorised);
+            return;
+        case GeometryKind::sphere_cap:
+        case GeometryKind::hemisphere:
+            refuse_oversized(scene, "shell.radius and shell.spacing",
+                             sphere_cap_master_count({.radius = scene.shell.radius,
+                                                      .hole = scene.shell.hole,
+                                                      .extent = scene.shell.extent,
+                                                      .azimuth = scene.shell.azimuth,
+                                                      .spacing = scene.spacing}),
+                             factorised);
+            return;
+        case GeometryKind::mesh:
+            return;
+        }
+    } catch (const std::invalid_argument& error) {
+        throw InputError(scene.file + ": shell: " + error.what());
+    }
+}
+
+// A shell started deeper inside an obstacle than its contact skin would get a stable step
+// cut by the penalty's stiffness (deepest_penetration()): a run that never ends.
+void refuse_start_inside_obstacle(const Scene& scene, const Model& model, const State& state) {
+    const Penetration deepest = deepest_penetration(model, state);
+    if (deepest.master < 0 || !(deepest.distance < -model.contact.skin)) return;
+    const double* x = &state.position[3 * static_cast<std::size_t>(deepest.master)];
+    throw InputError(scene.file + ": obstacle[" + std::to_string(deepest.obstacle) +
+                     "]: the shell starts inside it (master " + std::to_string(deepest.master) +
+                     " at " + format_number(x[0]) + ", " + format_number(x[1]) + ", " +
+                     format_number(x[2]) + " m, " + format_number(-deepest.distance) +
+                     " m deep, beyond the contact skin of " + format_number(model.contact.skin) +
+                     " m); allowed: obstacles the shell starts outside of");
+}
+
+// Every master clamped leaves a static solve no unknown: a selection drawn too wide.
+void refuse_static_without_freedom(const Scene& scene, const std::vector<Support>& support) {
+    if (std::any_of(support.begin(), support.end(), [](Support s) { return s != Support::clamp; }))
+        return;
+    const auto clamp = std::find_if(
+        scene.constraints.rbegin(), scene.constraints.rend(),
+        [](const ConstraintSpec& constraint) { return constraint.kind == ConstraintKind::clamp; });
+    if (clamp == scene.constraints.rend()) return;
+    throw InputError(clamp->location + ": " + clamp->label +
+                     ": the clamps hold every master, so the static solve has nothing to solve "
+                     "for; allowed: clamps that leave some master free");
+}
+
 } // namespace
 
 std::string rotary_inertia_reason(const Scene& scene, const Model& model) {
@@ -307,6 +410,7 @@ Setup build_setup(const Scene& scene) {
     settings.contact = scene.contact;
     settings.self_contact = scene.self_contact;
 
+    refuse_oversized_shell(scene);
     Setup setup;
     const bool rectangle = scene.shell.kind == GeometryKind::rectangle;
     if (rectangle) setup.lattice = rectangle_lattice(rectangle_spec(scene));
@@ -322,6 +426,7 @@ Setup build_setup(const Scene& scene) {
     settings.director_hourglass =
         scene.director_hourglass.value_or(scene.thickness < geometry.spacing);
     settings.support = supports(select, scene);
+    if (scene.static_solve) refuse_static_without_freedom(scene, settings.support);
     settings.loads = loads(select, scene);
     apply_partial_and_prescribed(select, scene, settings);
     try {
@@ -333,6 +438,7 @@ Setup build_setup(const Scene& scene) {
     }
     setup.state = make_rest_state(setup.model);
     apply_initial_condition(scene, geometry, setup.model, setup.state);
+    refuse_start_inside_obstacle(scene, setup.model, setup.state);
 
     for (const ProbeSpec& spec : scene.probes) {
         const std::array<double, 3> point =
@@ -341,6 +447,12 @@ Setup build_setup(const Scene& scene) {
         Probe probe;
         probe.name = spec.name;
         probe.master = nearest_master(setup.model, point.data());
+        if (probe.master < 0)
+            throw InputError(scene.file + ": probe \"" + spec.name + "\": at " +
+                             format_number(point[0]) + ", " + format_number(point[1]) + ", " +
+                             format_number(point[2]) +
+                             " m is so far from the shell that no distance to it is finite; "
+                             "allowed: a point near the shell (|coordinates| below 1e150 m)");
         for (int i = 0; i < 3; ++i)
             probe.reference[i] =
                 setup.model.reference_position[3 * static_cast<std::size_t>(probe.master) + i];
@@ -362,6 +474,7 @@ SolidSetup build_solid_setup(const Scene& scene) {
         spec.clamped.push_back(*constraint.selection.face);
     SolidSetup setup;
     try {
+        refuse_oversized(scene, "solid.size and solid.spacing", solid_master_count(spec), false);
         setup.model = build_solid_model(spec);
     } catch (const std::invalid_argument& error) {
         throw InputError(scene.file + ": " + error.what());

@@ -195,6 +195,19 @@ ContactModel make_contact_model(const Model& model, const ModelSettings& setting
     return out;
 }
 
+Penetration deepest_penetration(const Model& model, const State& state) {
+    Penetration deepest;
+    for (int i = 0; i < model.masters; ++i)
+        for (std::size_t k = 0; k < model.contact.obstacles.size(); ++k) {
+            double normal[3];
+            const double distance =
+                signed_distance(model.contact.obstacles[k], &state.position[3 * i], normal);
+            if (deepest.master < 0 || distance < deepest.distance)
+                deepest = {i, static_cast<int>(k), distance};
+        }
+    return deepest;
+}
+
 void allocate_contact_buffers(const Model& model, State& state) {
     if (!model.contact.active()) return;
     state.contact_energy.assign(model.masters, 0.0);

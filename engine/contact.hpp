@@ -75,6 +75,17 @@ void add_contact_forces(const Model& model, State& state);
 // after the last kick (kicked_dt = 0) it is the plain drop in kinetic energy.
 void apply_friction(const Model& model, State& state, double dt, double kicked_dt);
 
+// The master furthest inside an obstacle's surface at the state's positions: its signed
+// distance (negative inside) and the obstacle's index; master -1 without obstacles. Deep
+// inside a curved obstacle the penalty force k p turns with the normal, a stiffness k p / r
+// (r the distance to the centre or axis) that the stable step follows: a shell started
+// within a cylinder of radius 1e9 m got a step of 1e-11 s.
+struct Penetration {
+    int master = -1, obstacle = -1;
+    double distance = 0.0; // m
+};
+Penetration deepest_penetration(const Model& model, const State& state);
+
 // Largest squared contact frequency max_i k_i / m_i (obstacles) plus the self-contact one;
 // 0 without contact. The stable step is 2 / sqrt(omega_elastic^2 + this).
 double contact_frequency_squared(const Model& model);

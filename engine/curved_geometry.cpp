@@ -10,8 +10,59 @@ namespace hmps {
 
 namespace {
 
-int cells_for(double length, double spacing) {
-    return std::max(1, static_cast<int>(std::lround(length / spacing)));
+// length / spacing rounded, at least 1, as a double: a count is checked against max_masters
+// before any becomes an int.
+double cells_for(double length, double spacing) {
+    return std::max(1.0, std::round(length / spacing));
+}
+
+// The grid of a curved shell: cells along u and v, v wrapping for a full revolution.
+struct GridCells {
+    double u = 1, v = 1;
+    bool wrap_v = false;
+    double masters() const { return (u + 1) * (wrap_v ? v : v + 1); }
+};
+
+GridCells cylinder_cells(const CylinderSpec& spec) {
+    constexpr double two_pi = 2 * std::numbers::pi;
+    if (!(spec.radius > 0) || !(spec.length > 0) || !(spec.spacing > 0))
+        throw std::invalid_argument("cylinder: radius, length and spacing must be positive");
+    if (!(spec.angle > 0) || spec.angle > two_pi * (1 + 1e-12))
+        throw std::invalid_argument("cylinder: angle must lie in (0, 2 pi]");
+    GridCells cells;
+    cells.wrap_v = spec.angle > two_pi * (1 - 1e-12);
+    cells.u = cells_for(spec.length, spec.spacing);
+    cells.v = std::max(cells.wrap_v ? 3.0 : 1.0, cells_for(spec.radius * spec.angle, spec.spacing));
+    return cells;
+}
+
+// With a hole: theta along u, psi along v. Without one: the square grid mapped onto the cap.
+GridCells sphere_cap_cells(const SphereSpec& spec) {
+    constexpr double pi = std::numbers::pi;
+    if (!(spec.radius > 0) || !(spec.spacing > 0))
+        throw std::invalid_argument("sphere: radius and spacing must be positive");
+    if (!(spec.extent > 0 && spec.extent < pi))
+        throw std::invalid_argument("sphere: extent must lie in (0, pi)");
+    if (!(spec.hole >= 0 && spec.hole < spec.extent))
+        throw std::invalid_argument("sphere: hole must lie in [0, extent)");
+    if (!(spec.azimuth > 0) || spec.azimuth > 2 * pi * (1 + 1e-12))
+        throw std::invalid_argument("sphere: azimuth must lie in (0, 2 pi]");
+    const bool full = spec.azimuth > 2 * pi * (1 - 1e-12);
+    GridCells cells;
+    if (spec.hole > 0) {
+        cells.wrap_v = full;
+        cells.u = cells_for(spec.radius * (spec.extent - spec.hole), spec.spacing);
+        const double mean_sine =
+            0.5 * (std::sin(spec.hole) + std::sin(std::min(spec.extent, pi / 2)));
+        cells.v = std::max(full ? 3.0 : 1.0,
+                           cells_for(spec.radius * spec.azimuth * mean_sine, spec.spacing));
+    } else {
+        if (!full)
+            throw std::invalid_argument("sphere: a cap without a hole must span the full azimuth");
+        cells.u = cells.v =
+            std::max(2.0, cells_for(2 * spec.radius * spec.extent * 0.8, spec.spacing));
+    }
+    return cells;
 }
 
 // A structured (nu + 1) x (nv + 1) grid, or nu+1 x nv with v wrapping, of masters placed by
@@ -65,15 +116,15 @@ void sphere_point(double radius, double theta, double psi, double* position, dou
 
 } // namespace
 
+double cylinder_master_count(const CylinderSpec& spec) {
+    return cylinder_cells(spec).masters();
+}
+
 ShellGeometry make_cylinder(const CylinderSpec& spec) {
-    constexpr double two_pi = 2 * std::numbers::pi;
-    if (!(spec.radius > 0) || !(spec.length > 0) || !(spec.spacing > 0))
-        throw std::invalid_argument("cylinder: radius, length and spacing must be positive");
-    if (!(spec.angle > 0) || spec.angle > two_pi * (1 + 1e-12))
-        throw std::invalid_argument("cylinder: angle must lie in (0, 2 pi]");
-    const bool full = spec.angle > two_pi * (1 - 1e-12);
-    const int cells_x = cells_for(spec.length, spec.spacing);
-    const int cells_phi = std::max(full ? 3 : 1, cells_for(spec.radius * spec.angle, spec.spacing));
+    const GridCells cells = cylinder_cells(spec);
+    check_master_count("cylinder", cells.masters());
+    const bool full = cells.wrap_v;
+    const int cells_x = static_cast<int>(cells.u), cells_phi = static_cast<int>(cells.v);
     const double step_x = spec.length / cells_x, step_phi = spec.angle / cells_phi;
     const double start = full ? 0.0 : -0.5 * spec.angle;
     ShellGeometry g =
@@ -86,37 +137,28 @@ ShellGeometry make_cylinder(const CylinderSpec& spec) {
     return g;
 }
 
+double sphere_cap_master_count(const SphereSpec& spec) {
+    return sphere_cap_cells(spec).masters();
+}
+
 ShellGeometry make_sphere_cap(const SphereSpec& spec) {
-    constexpr double pi = std::numbers::pi;
-    if (!(spec.radius > 0) || !(spec.spacing > 0))
-        throw std::invalid_argument("sphere: radius and spacing must be positive");
-    if (!(spec.extent > 0 && spec.extent < pi))
-        throw std::invalid_argument("sphere: extent must lie in (0, pi)");
-    if (!(spec.hole >= 0 && spec.hole < spec.extent))
-        throw std::invalid_argument("sphere: hole must lie in [0, extent)");
-    if (!(spec.azimuth > 0) || spec.azimuth > 2 * pi * (1 + 1e-12))
-        throw std::invalid_argument("sphere: azimuth must lie in (0, 2 pi]");
-    const bool full = spec.azimuth > 2 * pi * (1 - 1e-12);
+    const GridCells cells = sphere_cap_cells(spec);
+    check_master_count("sphere", cells.masters());
+    const bool full = spec.azimuth > 2 * std::numbers::pi * (1 - 1e-12);
     ShellGeometry g;
     if (spec.hole > 0) {
-        const int cells_theta = cells_for(spec.radius * (spec.extent - spec.hole), spec.spacing);
-        const double mean_sine =
-            0.5 * (std::sin(spec.hole) + std::sin(std::min(spec.extent, pi / 2)));
-        const int cells_psi =
-            std::max(full ? 3 : 1, cells_for(spec.radius * spec.azimuth * mean_sine, spec.spacing));
+        const int cells_theta = static_cast<int>(cells.u), cells_psi = static_cast<int>(cells.v);
         const double step_theta = (spec.extent - spec.hole) / cells_theta;
         const double step_psi = spec.azimuth / cells_psi;
         g = structured_grid(cells_theta, cells_psi, full, [&](int i, int j, double* x, double* n) {
             sphere_point(spec.radius, spec.hole + i * step_theta, j * step_psi, x, n);
         });
     } else {
-        if (!full)
-            throw std::invalid_argument("sphere: a cap without a hole must span the full azimuth");
         // The square [-1, 1]^2 onto the unit disc (a -> a sqrt(1 - b^2/2)), then the disc
         // radius onto the polar angle: quadrilaterals everywhere, none degenerate.
-        const int cells = std::max(2, cells_for(2 * spec.radius * spec.extent * 0.8, spec.spacing));
-        g = structured_grid(cells, cells, false, [&](int i, int j, double* x, double* n) {
-            const double a = -1 + 2.0 * i / cells, b = -1 + 2.0 * j / cells;
+        const int side = static_cast<int>(cells.u);
+        g = structured_grid(side, side, false, [&](int i, int j, double* x, double* n) {
+            const double a = -1 + 2.0 * i / side, b = -1 + 2.0 * j / side;
             const double u = a * std::sqrt(1 - 0.5 * b * b), v = b * std::sqrt(1 - 0.5 * a * a);
             const double rho = std::min(1.0, std::hypot(u, v));
             sphere_point(spec.radius, rho * spec.extent, std::atan2(v, u), x, n);

@@ -15,6 +15,8 @@ struct CylinderSpec {
     double spacing = 0.1;
 };
 ShellGeometry make_cylinder(const CylinderSpec& spec);
+// The masters make_cylinder() would give, counted without building (any size, as a double).
+double cylinder_master_count(const CylinderSpec& spec);
 
 // Spherical cap about +z of the given radius: polar angle theta in [hole, extent] (a polar
 // hole when hole > 0), azimuth psi in [0, azimuth]: X = R (sin t cos p, sin t sin p, cos t),
@@ -29,5 +31,7 @@ struct SphereSpec {
     double spacing = 0.1;
 };
 ShellGeometry make_sphere_cap(const SphereSpec& spec);
+// The masters make_sphere_cap() would give, counted without building (any size, as a double).
+double sphere_cap_master_count(const SphereSpec& spec);
 
 } // namespace hmps

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace hmps {
 
@@ -13,11 +15,34 @@ int rounded_cells(double size, double spacing) {
     return std::max(1, static_cast<int>(std::lround(size / spacing)));
 }
 
-} // namespace
+// rounded_cells() as a double, for any ratio (before the count is known to fit an int).
+double cell_count(double size, double spacing) {
+    return std::max(1.0, std::round(size / spacing));
+}
 
-RectangleLattice rectangle_lattice(const RectangleSpec& spec) {
+void check_rectangle(const RectangleSpec& spec) {
     if (!(spec.size_x > 0.0) || !(spec.size_y > 0.0) || !(spec.spacing > 0.0))
         throw std::invalid_argument("rectangle: size and spacing must be positive");
+}
+
+} // namespace
+
+void check_master_count(const char* what, double count) {
+    if (count <= static_cast<double>(max_masters)) return;
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g", count);
+    throw std::invalid_argument(std::string(what) + ": " + text + " masters; allowed: at most " +
+                                std::to_string(max_masters));
+}
+
+double rectangle_master_count(const RectangleSpec& spec) {
+    check_rectangle(spec);
+    return (cell_count(spec.size_x, spec.spacing) + (spec.periodic_x ? 0 : 1)) *
+           (cell_count(spec.size_y, spec.spacing) + (spec.periodic_y ? 0 : 1));
+}
+
+RectangleLattice rectangle_lattice(const RectangleSpec& spec) {
+    check_master_count("rectangle", rectangle_master_count(spec));
     RectangleLattice lattice;
     lattice.cells_x = rounded_cells(spec.size_x, spec.spacing);
     lattice.cells_y = rounded_cells(spec.size_y, spec.spacing);

@@ -21,6 +21,15 @@ struct ShellGeometry {
     int faces() const { return static_cast<int>(face_offset.size()) - 1; }
 };
 
+// Most masters a shell may have: every int index into the per-stencil-entry arrays (up to
+// about 54 values per master: three slaves per master on a triangle mesh, six stencil entries
+// per slave, three values per entry) then fits. Builders throw std::invalid_argument beyond it.
+constexpr long long max_masters = 1LL << 25;
+
+// Throws std::invalid_argument("WHAT: ... masters; allowed: at most max_masters") when count
+// (a double, so that a lattice far beyond any int is still counted) exceeds max_masters.
+void check_master_count(const char* what, double count);
+
 struct RectangleSpec {
     double size_x = 1.0, size_y = 1.0; // m
     double spacing = 0.1;              // requested spacing (m)
@@ -34,6 +43,9 @@ struct RectangleLattice {
     double step_x = 0.0, step_y = 0.0;
 };
 RectangleLattice rectangle_lattice(const RectangleSpec& spec);
+
+// The masters make_rectangle() would give, counted without building (any size, as a double).
+double rectangle_master_count(const RectangleSpec& spec);
 
 // Flat plate on [0, size_x] x [0, size_y] at z = 0 with normal +z, quadrilateral faces.
 ShellGeometry make_rectangle(const RectangleSpec& spec);

@@ -14,6 +14,7 @@ ShellGeometry make_mesh(const std::vector<double>& vertices, const std::vector<i
     if (vertices.size() % 3 != 0 || triangles.size() % 3 != 0 || triangles.empty())
         throw std::invalid_argument(
             "mesh: needs 3 coordinates per vertex and 3 indices per triangle");
+    check_master_count("mesh", static_cast<double>(vertices.size() / 3));
     const int n = static_cast<int>(vertices.size() / 3);
     ShellGeometry g;
     g.position = vertices;

@@ -421,8 +421,15 @@ StaticResult linear_static_response(const Model& model, State& state,
     check_settings(model, settings);
     move_to_final_loads(model, state);
     zero_velocities(state);
-    Tangent tangent(model);
     const Freedoms f = make_freedoms(model, state);
+    StaticResult result;
+    result.steps = 1;
+    if (f.unknowns() == 0) { // supports hold everything: the state is the response
+        result.converged = true;
+        finish_state_edit(model, state);
+        return result;
+    }
+    Tangent tangent(model);
     Eigen::SparseMatrix<double> K;
     tangent.assemble(state, f, 0.0, K); // K0: without the load stiffness of follower loads
     // The load vector: the forces under the loads less those without them.
@@ -433,8 +440,6 @@ StaticResult linear_static_response(const Model& model, State& state,
     generalised_forces(model, state, f, unloaded);
     const Eigen::VectorXd load = loaded - unloaded;
 
-    StaticResult result;
-    result.steps = 1;
     Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
     solver.compute(K);
     if (solver.info() == Eigen::Success) {

@@ -22,7 +22,8 @@ StaticResult newton_to_static(const Model& model, State& state, const StaticSett
 // The linear (small-displacement) response, the quantity linear shell references quote: one
 // solve of K0 u = f with the tangent at the state (normally the reference) and the loads at
 // their final value times settings.load_scale; positions move by u and directors turn by the
-// solved tilts. residual is |K0 u - f| / |f|; steps is 1.
+// solved tilts. residual is |K0 u - f| / |f|; steps is 1. Supports that hold every degree of
+// freedom leave nothing to solve: the state is the response (converged, residual 0).
 // Throws std::invalid_argument as newton_to_static does.
 StaticResult linear_static_response(const Model& model, State& state,
                                     const StaticSettings& settings);

@@ -1,5 +1,7 @@
 #include "solid_model.hpp"
 
+#include "geometry.hpp"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -25,6 +27,7 @@ void check_spec(const SolidSpec& s) {
             fail(std::string("solid: spacing must not exceed the size along ") + axis[k] +
                  " (at least 2 masters along every axis)");
     }
+    check_master_count("solid", solid_master_count(s));
     if (!(s.material.young > 0.0)) fail("solid: Young's modulus must be positive");
     if (!(s.material.poisson > -1.0 && s.material.poisson < 0.5))
         fail("solid: Poisson's ratio must lie in (-1, 0.5)");
@@ -37,6 +40,13 @@ double share(int index, int count) {
 }
 
 } // namespace
+
+double solid_master_count(const SolidSpec& spec) {
+    double count = 1.0;
+    for (int k = 0; k < 3; ++k)
+        count *= std::round(spec.size[k] / spec.spacing) + 1;
+    return count;
+}
 
 double SolidModel::total_mass() const {
     return std::accumulate(mass.begin(), mass.end(), 0.0);

@@ -19,6 +19,9 @@ struct SolidSpec {
     std::vector<BlockFace> clamped; // faces whose masters are fixed at their reference place
 };
 
+// The masters build_solid_model() would give, counted without building (any size, as a double).
+double solid_master_count(const SolidSpec& spec);
+
 struct SolidModel {
     int counts[3] = {0, 0, 0}; // masters along x, y, z
     double spacing[3] = {0, 0, 0};
