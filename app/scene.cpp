@@ -230,8 +230,9 @@ class TableReader {
         // vector 0.87 long, and the placement "rotation" built from it shrank the shell.
         constexpr double shortest = 1e-150;
         if (!(length >= shortest))
-            fail(path, length > 0.0 ? "is too short to give a direction (length below 1e-150)"
-                                    : "is zero",
+            fail(path,
+                 length > 0.0 ? "is too short to give a direction (length below 1e-150)"
+                              : "is zero",
                  allowed_values(key_spec(keys_, path, only_for)));
         for (double& component : v)
             component /= length;
