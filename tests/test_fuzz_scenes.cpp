@@ -7,7 +7,9 @@
 // HMPS_FUZZ_CASES (default 300) sets the number of cases, HMPS_FUZZ_SEED (default fixed) the
 // seed; a failing case prints both, its index and the mutated file, so
 //   HMPS_FUZZ_SEED=S HMPS_FUZZ_CASES=N ./build/hmps_tests "[fuzz]"
-// reproduces it. Cases run two at a time.
+// reproduces it. Cases run two at a time. HMPS_FUZZ_EXECUTABLE runs another hmps binary (a
+// sanitized one: build-san/hmps), and HMPS_FUZZ_ADDRESS_CAP_GB sets the cap (0: none, as an
+// AddressSanitizer binary needs).
 #include "app_test_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -38,9 +40,9 @@ constexpr double case_budget_s = 20.0;
 // asking for more must be refused (exit 2) before it allocates. AddressSanitizer reserves
 // terabytes of shadow address space, so under it the cap is left to its own allocator.
 #if defined(__SANITIZE_ADDRESS__)
-constexpr rlim_t address_space_cap = RLIM_INFINITY;
+constexpr std::uint64_t default_cap_gb = 0;
 #else
-constexpr rlim_t address_space_cap = rlim_t{4} << 30;
+constexpr std::uint64_t default_cap_gb = 4;
 #endif
 
 struct BaseScene {
@@ -204,11 +206,11 @@ bool is_static(const std::string& text) {
 // Starts hmps run on the case's file in a child process: one OpenMP thread (cases run side
 // by side), its address space capped, a tiny --until for scenes run in time. Everything the
 // child needs is prepared before fork(), which then only redirects, caps and execs.
-pid_t start_case(const Case& c) {
+pid_t start_case(const Case& c, const std::string& executable, rlim_t address_space_cap) {
     const std::string file = (c.directory / "case.toml").string();
     write_text(file, c.text);
     std::vector<std::string> arguments = {
-        HMPS_EXECUTABLE, "run", file, "--out", (c.directory / "out").string(), "--quiet"};
+        executable, "run", file, "--out", (c.directory / "out").string(), "--quiet"};
     if (!is_static(c.text)) arguments.insert(arguments.end(), {"--until", "0.002"});
     std::vector<std::string> environment = {"OMP_NUM_THREADS=1", "OMP_WAIT_POLICY=passive"};
     for (char** variable = environ; *variable; ++variable)
@@ -268,8 +270,12 @@ TEST_CASE("mutated scene files end in exit 0, 2 or 3 within their budget, never 
     const std::uint64_t seed = environment_number("HMPS_FUZZ_SEED", 20261219);
     const int cases = static_cast<int>(environment_number("HMPS_FUZZ_CASES", 300));
     constexpr std::size_t workers = 2;
-    std::printf("scene fuzzer: seed %llu, %d cases (HMPS_FUZZ_SEED, HMPS_FUZZ_CASES)\n",
-                static_cast<unsigned long long>(seed), cases);
+    const char* other = std::getenv("HMPS_FUZZ_EXECUTABLE");
+    const std::string executable = other && *other ? other : HMPS_EXECUTABLE;
+    const std::uint64_t cap_gb = environment_number("HMPS_FUZZ_ADDRESS_CAP_GB", default_cap_gb);
+    const rlim_t address_space_cap = cap_gb == 0 ? RLIM_INFINITY : rlim_t{cap_gb} << 30;
+    std::printf("scene fuzzer: seed %llu, %d cases (HMPS_FUZZ_SEED, HMPS_FUZZ_CASES) of %s\n",
+                static_cast<unsigned long long>(seed), cases, executable.c_str());
     const std::vector<BaseScene> scenes = base_scenes();
     REQUIRE(scenes.size() >= 10);
     ScratchDirectory scratch;
@@ -288,7 +294,7 @@ TEST_CASE("mutated scene files end in exit 0, 2 or 3 within their budget, never 
             c.directory = scratch.path() / std::to_string(c.index);
             fs::create_directories(c.directory);
             c.start = std::chrono::steady_clock::now();
-            c.pid = start_case(c);
+            c.pid = start_case(c, executable, address_space_cap);
             REQUIRE(c.pid > 0);
             running.push_back(std::move(c));
         }
