@@ -79,9 +79,8 @@ std::vector<Flag> flags_of(CommandKind kind) {
     using enum Flag;
     switch (kind) {
     case CommandKind::run:
-        return {set,          until,  out,         threads,
-                quiet,        vtk,    vtk_interval, checkpoint_interval,
-                resume,       replay};
+        return {set,    until, out, threads, quiet, vtk, vtk_interval, checkpoint_interval,
+                resume, replay};
     case CommandKind::render:
         return {frames, set, until, fps, time_scale, size, out, vtk, threads, quiet, from};
     case CommandKind::record:

@@ -34,8 +34,8 @@ struct CommandOptions {
     std::optional<double> checkpoint_interval; // run: s, > 0
     std::optional<std::string> resume;         // run: --resume DIR
     std::optional<std::string> from;           // snapshot, render, record: --from DIR
-    std::optional<std::string> replay;  // run: --replay FILE, a changes.jsonl
-    std::string key_pattern;            // keys: PATTERN, empty for every key
+    std::optional<std::string> replay;         // run: --replay FILE, a changes.jsonl
+    std::string key_pattern;                   // keys: PATTERN, empty for every key
 };
 
 enum class CommandKind { help, keys, run, render, record, snapshot, version };

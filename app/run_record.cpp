@@ -104,8 +104,8 @@ void RunRecord::save(ArchiveWriter& archive) const {
     archive.add("energy",
                 std::span<const double>(std::vector<double>{initial_energy_, initial_balance_,
                                                             energy_scale_, max_energy_error_}));
-    archive.add("schedule", std::span<const double>(
-                                std::vector<double>{schedule_.interval(), schedule_.dt()}));
+    archive.add("schedule",
+                std::span<const double>(std::vector<double>{schedule_.interval(), schedule_.dt()}));
     archive.add("schedule.taken", schedule_.taken());
     archive.add("last_sample_step", last_sample_step_);
     archive.add("initial_state_checked", static_cast<long long>(initial_state_checked_));

@@ -1,9 +1,9 @@
 #include "session.hpp"
 
 #include "errors.hpp"
+#include "interrupt.hpp"
 #include "live_parameters.hpp"
 #include "number_format.hpp"
-#include "interrupt.hpp"
 #include "output.hpp"
 #include "overrides.hpp"
 #include "scene_setup.hpp"
@@ -508,8 +508,8 @@ void Session::restore(const ArchiveReader& checkpoint) {
             apply(change);
         } catch (const InputError& error) {
             throw InputError(checkpoint.origin() + ": the change of step " +
-                             std::to_string(change.step) + " cannot be made again: " +
-                             error.what());
+                             std::to_string(change.step) +
+                             " cannot be made again: " + error.what());
         }
     }
     changes_ = changes;

@@ -349,3 +349,42 @@ TEST_CASE("a static solution is drawn by snapshot and has its own time in the VT
     check_one_line_error(checkpoint);
     CHECK_THAT(checkpoint.err, Contains("--checkpoint-interval") && Contains("static"));
 }
+
+TEST_CASE("a steered run resumes to the uninterrupted run's bits: its changes are made again and "
+          "its pending replay goes on",
+          "[checkpoint][live][session][threads]") {
+    const auto make_session = [] { return Session(drape_path, {"shell.spacing=0.1"}, 0.45); };
+    std::string whole, checkpoint;
+    {
+        ThreadCount one(1);
+        Session session = make_session();
+        session.advance_to(0.1);
+        session.set("load[0].acceleration", "[0.0, 0.0, -12.0]"); // live
+        session.advance_to(0.2);
+        session.set("time.safety", "0.5"); // live: a new step and clock segment
+        session.advance_to(0.25);
+        session.set("material.young", "1.2e6"); // rebuild-keep-state
+        // A replayed change still to come when the checkpoint is taken.
+        ParameterChange later;
+        later.step = session.steps() + 300;
+        later.key = "damping.mass";
+        later.value = "2.0";
+        later.effect = Effect::live;
+        session.replay({later}, "later.jsonl");
+        session.advance_to(0.31);
+        REQUIRE(session.changes().size() == 3);
+        checkpoint = saved_bytes(session);
+        session.advance_to(session.end_time());
+        REQUIRE(session.changes().size() == 4);
+        CHECK(session.get("damping.mass") == "2.0");
+        whole = saved_bytes(session);
+    }
+    ThreadCount two(2);
+    Session resumed = make_session();
+    resumed.restore(ArchiveReader(checkpoint, "checkpoint", checkpoint_format_version));
+    CHECK(resumed.get("material.young") == "1200000.0");
+    CHECK(resumed.changes().size() == 3);
+    resumed.advance_to(resumed.end_time());
+    CHECK(resumed.changes().size() == 4);
+    CHECK(saved_bytes(resumed) == whole);
+}
