@@ -155,18 +155,23 @@ inline BasicResultants<T> elastic_resultants(const Model& model, const BasicSlav
 
 // scale * (N : eps, Q . gam, M : kap) into out; eps12 counts twice in eps : eps.
 template <class T, class Scale>
-inline void work_densities(const BasicResultants<T>& r, const BasicSlaveMeasures<T>& e, Scale scale,
-                           T out[3]) {
+inline void work_densities(const BasicResultants<T>& r, const BasicSlaveMeasures<T>& e,
+                           const Scale& scale, T out[3]) {
     out[0] = scale * (r.n[0] * e.eps[0] + r.n[1] * e.eps[1] + 2 * r.n[2] * e.eps[2]);
     out[1] = scale * (r.q[0] * e.gam[0] + r.q[1] * e.gam[1]);
     out[2] = scale * (r.m[0] * e.kap[0] + r.m[1] * e.kap[1] + 2 * r.m[2] * e.kap[2]);
 }
 
+// Lanes pass by reference here and above: a 32-byte vector passed by value travels in a ymm
+// register from the AVX2 slave loop but in memory to a copy compiled for the default target,
+// and where the compiler does not inline (-O2 with sanitizers) that mismatch gave garbage: a
+// stable step 34 times too small on the cantilever.
 // a_s dW/dg_a, a_s dW/dh_b and the slave-director term (I - ds ds^T) dW/dds / |sum_j d_j|
 // (the derivative of ds = normalize(sum_j d_j) with respect to each d_j), 15 values.
 template <class T, class Area>
-inline void write_slave_work(Area area, const BasicResultants<T>& r,
-                             const BasicSlaveGradients<T>& q, const T ds[3], T length, T* w) {
+inline void write_slave_work(const Area& area, const BasicResultants<T>& r,
+                             const BasicSlaveGradients<T>& q, const T ds[3], const T& length,
+                             T* w) {
     T qv[3];
     for (int k = 0; k < 3; ++k) {
         w[k] = area * (r.n[0] * q.g1[k] + r.n[2] * q.g2[k] + r.q[0] * ds[k] + r.m[0] * q.h1[k] +
