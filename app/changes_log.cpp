@@ -1,6 +1,7 @@
 #include "changes_log.hpp"
 
 #include "errors.hpp"
+#include "json_writer.hpp"
 #include "number_format.hpp"
 
 #include <cerrno>
@@ -18,35 +19,6 @@ namespace {
 constexpr const char* line_form =
     "one JSON object per line: {\"step\": N, \"time\": T, \"key\": \"KEY\", \"value\": "
     "\"TOML VALUE\", \"effect\": \"live\"}";
-
-std::string json_string(const std::string& text) {
-    std::string quoted = "\"";
-    for (char c : text) {
-        switch (c) {
-        case '"':
-            quoted += "\\\"";
-            break;
-        case '\\':
-            quoted += "\\\\";
-            break;
-        case '\n':
-            quoted += "\\n";
-            break;
-        case '\t':
-            quoted += "\\t";
-            break;
-        default:
-            if (static_cast<unsigned char>(c) < 0x20) {
-                char escaped[8];
-                std::snprintf(escaped, sizeof escaped, "\\u%04x", c);
-                quoted += escaped;
-            } else {
-                quoted += c;
-            }
-        }
-    }
-    return quoted + "\"";
-}
 
 // A value of a flat JSON object: a string, or a number kept as its text.
 struct JsonValue {
@@ -168,9 +140,9 @@ std::string changes_jsonl(const std::vector<ParameterChange>& changes) {
         if (change.reset)
             text += ", \"action\": \"reset\"}\n";
         else
-            text += ", \"key\": " + json_string(change.key) +
-                    ", \"value\": " + json_string(change.value) +
-                    ", \"effect\": " + json_string(std::string(effect_name(change.effect))) + "}\n";
+            text += ", \"key\": " + json_quoted(change.key) +
+                    ", \"value\": " + json_quoted(change.value) +
+                    ", \"effect\": " + json_quoted(std::string(effect_name(change.effect))) + "}\n";
     }
     return text;
 }

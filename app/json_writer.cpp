@@ -7,7 +7,6 @@
 #include <stdexcept>
 
 namespace hmps {
-namespace {
 
 std::string json_quoted(std::string_view text) {
     std::string quoted = "\"";
@@ -40,8 +39,6 @@ std::string json_quoted(std::string_view text) {
     }
     return quoted + "\"";
 }
-
-} // namespace
 
 void JsonWriter::raw(std::string_view text) {
     text_ += text;

@@ -9,6 +9,9 @@
 
 namespace hmps {
 
+// A JSON string literal of the text: quotes, backslashes and control characters escaped.
+std::string json_quoted(std::string_view text);
+
 class JsonWriter {
   public:
     // Inside an object each value needs a key first; inside an array it must not have one.

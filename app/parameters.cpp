@@ -309,10 +309,11 @@ const KeySpec scene_keys[] = {
      .unit = "-",
      .presence = Presence::defaulted,
      .default_value = "0.9",
-     .min = above(0),
+     .min = at_least(0.01),
      .max = at_most(2),
      .description = "Time step as a fraction of the stable step estimate; above 1 the "
-                    "scheme is unstable (allowed up to 2 to see the health checks catch it). Live: "
+                    "scheme is unstable (allowed up to 2 to see the health checks catch it), "
+                    "below 0.01 a run would take 100 times the steps it needs. Live: "
                     "the step changes from the next step on; time and the sample schedule follow.",
      .effect = Effect::live,
      .bind = {.numbers = [](Scene& s) { return &s.safety; }}},

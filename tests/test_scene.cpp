@@ -221,7 +221,8 @@ TEST_CASE("a value out of range is rejected with the allowed range", "[scene][er
     const Case cases[] = {
         {"poisson = 0.4", "poisson = 0.5", "0.5", "material.poisson", "-1 < x < 0.5"},
         {"thickness = 2.0", "thickness = -2.0", "-2.0", "shell.thickness", "> 0"},
-        {"safety = 0.9", "safety = 2.5", "2.5", "time.safety", "0 < x <= 2"},
+        {"safety = 0.9", "safety = 2.5", "2.5", "time.safety", "0.01 <= x <= 2"},
+        {"safety = 0.9", "safety = 1e-9", "1e-9", "time.safety", "0.01 <= x <= 2"},
         {"duration = 20.0", "duration = 0", "0", "scene.duration", "> 0"},
         {"size = [10.0, 10.0]", "size = [10.0, -1.0]", "-1.0", "shell.size", "each > 0"},
     };
