@@ -2,6 +2,8 @@
 // and a small JSON reader to check summary.json.
 #pragma once
 
+#include "engine/state.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -273,6 +275,21 @@ class JsonParser {
 
 inline Json parse_json(const std::string& text) {
     return JsonParser(text).document();
+}
+
+// Two states with the same bits in everything a later step or an output reads.
+inline void check_same_state(const State& a, const State& b) {
+    CHECK(a.time == b.time);
+    CHECK(a.step == b.step);
+    CHECK(a.position == b.position);
+    CHECK(a.velocity == b.velocity);
+    CHECK(a.director == b.director);
+    CHECK(a.theta == b.theta);
+    CHECK(a.theta_rate == b.theta_rate);
+    CHECK(a.angular_velocity == b.angular_velocity);
+    CHECK(a.force == b.force);
+    CHECK(a.external_work == b.external_work);
+    CHECK(a.dissipated == b.dissipated);
 }
 
 } // namespace hmps::test

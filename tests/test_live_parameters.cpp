@@ -159,18 +159,6 @@ double energy_error(const Session& session) {
     return session.run().energy_error(energies(session.run().model(), session.state()));
 }
 
-void check_same_state(const State& a, const State& b) {
-    CHECK(a.time == b.time);
-    CHECK(a.step == b.step);
-    CHECK(a.position == b.position);
-    CHECK(a.velocity == b.velocity);
-    CHECK(a.director == b.director);
-    CHECK(a.angular_velocity == b.angular_velocity);
-    CHECK(a.force == b.force);
-    CHECK(a.external_work == b.external_work);
-    CHECK(a.dissipated == b.dissipated);
-}
-
 } // namespace
 
 TEST_CASE("the live changes of the test cover every live key of the registry", "[live]") {

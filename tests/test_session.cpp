@@ -23,18 +23,6 @@ Session coarse_session(std::vector<std::string> overrides = {}) {
     return Session(cantilever_path, overrides, 1.0);
 }
 
-void check_same_state(const State& a, const State& b) {
-    CHECK(a.time == b.time);
-    CHECK(a.step == b.step);
-    CHECK(a.position == b.position);
-    CHECK(a.velocity == b.velocity);
-    CHECK(a.director == b.director);
-    CHECK(a.theta == b.theta);
-    CHECK(a.theta_rate == b.theta_rate);
-    CHECK(a.angular_velocity == b.angular_velocity);
-    CHECK(a.force == b.force);
-}
-
 } // namespace
 
 TEST_CASE("a session starts at t = 0, paused, with the run's end time", "[session]") {
