@@ -239,6 +239,18 @@ std::string signal_name(int number) {
     return number == SIGINT ? "SIGINT" : "SIGTERM";
 }
 
+// An earlier, longer render's 200 frames and VTK files in the folders a new render writes.
+void write_earlier_render(const fs::path& frames, const std::string& vtk) {
+    fs::create_directories(frames);
+    fs::create_directories(vtk);
+    for (long k = 0; k < 200; ++k) {
+        write_text((frames / frame_file_name(k)).string(), "an earlier frame");
+        char name[64];
+        std::snprintf(name, sizeof name, "/cloth_drape_%06ld.vtp", k);
+        write_text(vtk + name, "an earlier VTK file");
+    }
+}
+
 } // namespace
 
 TEST_CASE("an interrupted hmps run writes its summary and timeseries up to the time reached",
@@ -269,15 +281,7 @@ TEST_CASE("an interrupted render keeps a gapless frame folder without an earlier
             ScratchDirectory directory;
             const fs::path frames = directory.path() / "frames";
             const std::string vtk = directory.file("vtk");
-            // An earlier, longer render's frames and VTK files.
-            fs::create_directories(frames);
-            fs::create_directories(vtk);
-            for (long k = 0; k < 200; ++k) {
-                write_text((frames / frame_file_name(k)).string(), "an earlier frame");
-                char name[64];
-                std::snprintf(name, sizeof name, "/cloth_drape_%06ld.vtp", k);
-                write_text(vtk + name, "an earlier VTK file");
-            }
+            write_earlier_render(frames, vtk);
             const std::string out = directory.file("out");
             Child child(cloth_arguments("render", {"--frames", frames.string(), "--size", "96x64",
                                                    "--vtk", vtk, "--out", out}),
@@ -562,14 +566,7 @@ TEST_CASE("a render aborted by a second signal keeps a gapless frame folder and 
     ScratchDirectory directory;
     const fs::path frames = directory.path() / "frames";
     const std::string vtk = directory.file("vtk");
-    fs::create_directories(frames);
-    fs::create_directories(vtk);
-    for (long k = 0; k < 200; ++k) {
-        write_text((frames / frame_file_name(k)).string(), "an earlier frame");
-        char name[64];
-        std::snprintf(name, sizeof name, "/cloth_drape_%06ld.vtp", k);
-        write_text(vtk + name, "an earlier VTK file");
-    }
+    write_earlier_render(frames, vtk);
     // Large frames: after the first signal the queued ones take long to encode, so the second
     // signal comes while the clean stop is still under way.
     Child child(cloth_arguments("render", {"--frames", frames.string(), "--size", "2048x2048",
