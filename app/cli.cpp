@@ -7,6 +7,7 @@
 #include "number_format.hpp"
 #include "output.hpp"
 #include "parameters.hpp"
+#include "serve.hpp"
 #include "usage.hpp"
 #include "version.hpp"
 
@@ -39,7 +40,12 @@ enum class Flag {
     checkpoint_interval,
     resume,
     from,
-    replay
+    replay,
+    port,
+    bind,
+    fps_cap,
+    quality,
+    test_hooks
 };
 
 struct FlagSpec {
@@ -68,6 +74,11 @@ constexpr FlagSpec flag_specs[] = {
     {Flag::resume, "--resume", "", true, "the output directory of a checkpointed run"},
     {Flag::from, "--from", "", true, "the output directory of a checkpointed run"},
     {Flag::replay, "--replay", "", true, "a changes.jsonl file written by a run"},
+    {Flag::port, "--port", "", true, "a TCP port 0..65535 (0: any free port)"},
+    {Flag::bind, "--bind", "", true, "an IP address to listen on, e.g. 127.0.0.1"},
+    {Flag::fps_cap, "--fps-cap", "", true, "frames per second 1..120"},
+    {Flag::quality, "--quality", "", true, "a JPEG quality 50..95"},
+    {Flag::test_hooks, "--test-hooks", "", false, ""},
 };
 
 const FlagSpec& spec_of(Flag flag) {
@@ -87,6 +98,9 @@ std::vector<Flag> flags_of(CommandKind kind) {
         return {output, set, until, fps, time_scale, size, out, vtk, threads, quiet, from};
     case CommandKind::snapshot:
         return {time, output, set, size, threads, quiet, from};
+    case CommandKind::serve:
+        return {port,    bind,   size,    out,        set,  threads, until,
+                fps_cap, quality, time_scale, test_hooks, quiet};
     default:
         return {};
     }
@@ -102,6 +116,8 @@ std::string command_name(CommandKind kind) {
         return "record";
     case CommandKind::snapshot:
         return "snapshot";
+    case CommandKind::serve:
+        return "serve";
     default:
         return "";
     }
@@ -268,6 +284,36 @@ void apply_flag(const FlagSpec& spec, const std::string& value, CommandKind kind
     case Flag::replay:
         options.replay = non_empty(flag, value, spec.allowed);
         break;
+    case Flag::port: {
+        const long port = parse_integer(flag, value, std::string(spec.allowed));
+        if (port < 0 || port > 65535)
+            throw InputError(flag + ": " + value + " is out of range; allowed: " +
+                             std::string(spec.allowed));
+        options.port = static_cast<int>(port);
+        break;
+    }
+    case Flag::bind:
+        options.bind = non_empty(flag, value, spec.allowed);
+        break;
+    case Flag::fps_cap: {
+        const double fps = parse_number(flag, value, std::string(spec.allowed));
+        if (fps < 1.0 || fps > 120.0)
+            throw InputError(flag + ": " + value + " is out of range; allowed: " +
+                             std::string(spec.allowed));
+        options.fps_cap = fps;
+        break;
+    }
+    case Flag::quality: {
+        const long quality = parse_integer(flag, value, std::string(spec.allowed));
+        if (quality < 50 || quality > 95)
+            throw InputError(flag + ": " + value + " is out of range; allowed: " +
+                             std::string(spec.allowed));
+        options.quality = static_cast<int>(quality);
+        break;
+    }
+    case Flag::test_hooks:
+        options.test_hooks = true;
+        break;
     }
 }
 
@@ -319,7 +365,7 @@ Command parse_command(CommandKind kind, const std::vector<std::string>& argument
     return command;
 }
 
-const std::string commands = "run, render, record, snapshot, keys, --help, --version";
+const std::string commands = "run, render, record, snapshot, serve, keys, --help, --version";
 
 } // namespace
 
@@ -352,8 +398,8 @@ Command parse_command_line(const std::vector<std::string>& arguments) {
         }
         return command;
     }
-    for (CommandKind kind :
-         {CommandKind::run, CommandKind::render, CommandKind::record, CommandKind::snapshot})
+    for (CommandKind kind : {CommandKind::run, CommandKind::render, CommandKind::record,
+                             CommandKind::snapshot, CommandKind::serve})
         if (first == command_name(kind)) return parse_command(kind, arguments);
     throw InputError("unknown command \"" + first + "\"; allowed: " + commands);
 }
@@ -401,6 +447,8 @@ int run_command_line(const std::vector<std::string>& arguments, std::ostream& ou
             return execute_record(command.options, console);
         case CommandKind::snapshot:
             return execute_snapshot(command.options, console);
+        case CommandKind::serve:
+            return execute_serve(command.options, console);
         default:
             break;
         }

@@ -1,4 +1,4 @@
-// The command line: `hmps run|render|record|snapshot SCENE [options]`, `hmps keys [PATTERN]`,
+// The command line: `hmps run|render|record|snapshot|serve SCENE [options]`, `hmps keys [PATTERN]`,
 // `hmps --help`, `hmps COMMAND --help`, `hmps --version`.
 #pragma once
 
@@ -36,9 +36,16 @@ struct CommandOptions {
     std::optional<std::string> from;           // snapshot, render, record: --from DIR
     std::optional<std::string> replay;         // run: --replay FILE, a changes.jsonl
     std::string key_pattern;                   // keys: PATTERN, empty for every key
+
+    // serve (app/serve.hpp): where to listen, how often and how well frames are sent.
+    int port = 8765;                // 0: a free port, printed
+    std::string bind = "127.0.0.1"; // the address to listen on
+    double fps_cap = 0.0;           // frames/s of frames that only show progress; 0: by size
+    int quality = 80;               // JPEG quality of moving frames, 50..95
+    bool test_hooks = false;        // widget rectangles and the probe's pixel in the status
 };
 
-enum class CommandKind { help, keys, run, render, record, snapshot, version };
+enum class CommandKind { help, keys, run, render, record, snapshot, serve, version };
 struct Command {
     CommandKind kind = CommandKind::help;
     bool help = false; // `hmps COMMAND --help`

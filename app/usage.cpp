@@ -219,6 +219,46 @@ std::string snapshot_usage() {
            "image), 1 internal error.\n";
 }
 
+std::string serve_usage() {
+    return std::string(
+               "Usage: hmps serve SCENE [--port P] [--bind ADDR] [--size WxH] [--out DIR]\n"
+               "                  [--set KEY=VALUE]... [--threads N] [--until T] [--time-scale S]\n"
+               "                  [--fps-cap F] [--quality Q] [--test-hooks] [--quiet]\n"
+               "\n"
+               "Serves a live run to a web browser: open the printed URL (it carries a\n"
+               "one-time token) and steer the run from the page. The frames are drawn here\n"
+               "off-screen, as `hmps record` draws them, and sent as JPEG over one WebSocket;\n"
+               "the controls panel (ImGui, in the picture) pauses, steps, resets, edits the\n"
+               "material, thickness, damping and gravity, records movies and saves the\n"
+               "outputs. Drag to orbit the camera (right or middle button: pan, wheel:\n"
+               "dolly, double click: centre on a point), Shift + drag to grab the shell.\n"
+               "The run starts paused. Listens on 127.0.0.1 only unless --bind says\n"
+               "otherwise; for a remote machine use `ssh -L 8765:127.0.0.1:8765 HOST` and\n"
+               "open the URL on your own machine (there is no TLS). SIGINT or SIGTERM stop\n"
+               "the server and write timeseries.csv, summary.json and changes.jsonl to the\n"
+               "output directory, as `hmps run` does; movies recorded from the page are\n"
+               "recording-NNN.mp4 there.\n"
+               "\n"
+               "Options:\n"
+               "  --port P         TCP port (default 8765; 0: any free port, printed)\n"
+               "  --bind ADDR      address to listen on (default 127.0.0.1)\n"
+               "  --size WxH       frame size in pixels, even, at most 1920x1080 (default the\n"
+               "                   scene's render.width x render.height)\n"
+               "  --time-scale S   simulated seconds per wall second while running\n"
+               "  --fps-cap F      frames per second of frames that only show the run going\n"
+               "                   on (1..120; default 30, 60 at 640x360 and smaller); frames\n"
+               "                   that answer input are sent as soon as they are drawn\n"
+               "  --quality Q      JPEG quality of moving frames, 50..95 (default 80); a still\n"
+               "                   frame after 300 ms of quiet is quality 90, 4:4:4\n"
+               "  --test-hooks     widget rectangles and the first probe's pixel in the\n"
+               "                   status messages (for the browser test)\n") +
+           common_options + until_option + out_option + drawing_threads_option +
+           quiet_help_options + "\n" +
+           "Exit codes: 0 stopped by SIGINT or SIGTERM with the outputs written, 2 bad input\n"
+           "(before listening; also a port in use), 3 the run had a numerical failure, 1 no\n"
+           "off-screen OpenGL context.\n";
+}
+
 } // namespace
 
 std::string usage_text() {
@@ -232,6 +272,7 @@ std::string usage_text() {
            "                                 ... and record a movie (.mp4 or .gif, via ffmpeg)\n"
            "  hmps snapshot SCENE --time T -o FILE.png [options]\n"
            "                                 one picture of the state at time T\n"
+           "  hmps serve SCENE [--port P]    steer a live run from a web browser\n"
            "  hmps keys [PATTERN]            print the scene keys as Markdown tables\n"
            "  hmps --help                    this text; `hmps COMMAND --help` for each command\n"
            "  hmps --version                 the version and the git commit it was built from\n"
@@ -259,6 +300,7 @@ std::string command_usage_text(const std::string& command) {
     if (command == "render") return render_usage();
     if (command == "record") return record_usage();
     if (command == "snapshot") return snapshot_usage();
+    if (command == "serve") return serve_usage();
     return run_usage();
 }
 
