@@ -84,6 +84,11 @@ target_link_libraries(hmps_render PUBLIC hmps_engine glm::glm PRIVATE PkgConfig:
 # app/ draws its frames through render/, and encodes them on a thread of its own.
 find_package(Threads REQUIRED)
 target_link_libraries(hmps_app PUBLIC hmps_render Threads::Threads)
+# `hmps serve`: Boost.Beast (header-only; only app/web_server.cpp and the tests' client include
+# it) and nlohmann/json for the messages clients send.
+find_package(Boost 1.74 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(hmps_app PUBLIC Boost::headers nlohmann_json::nlohmann_json)
 
 add_executable(hmps_throughput bench/throughput.cpp)
 target_link_libraries(hmps_throughput PRIVATE hmps_engine)
