@@ -81,6 +81,9 @@ set_source_files_properties(${HMPS_IMGUI_OPENGL3_BACKEND} PROPERTIES
 file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/render/*.cpp)
 add_library(hmps_render STATIC ${RENDER_SOURCES} ${HMPS_IMGUI_OPENGL3_BACKEND})
 target_link_libraries(hmps_render PUBLIC hmps_engine glm::glm PRIVATE PkgConfig::OSMESA PkgConfig::IMGUI)
+# Frames for `hmps serve` are JPEG (render/jpeg.cpp); ImGui is public for app/'s controls panel.
+pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
+target_link_libraries(hmps_render PRIVATE PkgConfig::TURBOJPEG PUBLIC PkgConfig::IMGUI)
 # app/ draws its frames through render/, and encodes them on a thread of its own.
 find_package(Threads REQUIRED)
 target_link_libraries(hmps_app PUBLIC hmps_render Threads::Threads)

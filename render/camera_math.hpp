@@ -3,6 +3,7 @@
 #pragma once
 
 #include "renderer.hpp"
+#include "view_transform.hpp"
 
 #include <glm/glm.hpp>
 
@@ -38,18 +39,6 @@ Bounds framing_bounds(const Bounds& reference, const Bounds& current, double spa
                       const std::vector<Obstacle>& obstacles = {});
 // A shell: its reference and current boxes, its spacing and its obstacles.
 Bounds framing_bounds(const Model& model, const State& state);
-
-struct ViewTransform {
-    glm::dmat4 view{1.0}, projection{1.0};
-    glm::dvec3 eye{0.0}, target{0.0};
-    bool orthographic = false;
-};
-
-// The horizontal band of the frame the view is framed in, as fractions of the frame's width
-// from its left edge; the overlay panel and the colour bar cover the rest.
-struct FrameBand {
-    double left = 0.0, right = 1.0;
-};
 
 // aspect: the frame's width / height. The view centre moves to the middle of the band (a lens
 // shift: the camera does not turn) and the automatic distance fits the framed box into it.

@@ -5,6 +5,7 @@
 
 #include "image.hpp"
 #include "offscreen_context.hpp"
+#include "view_transform.hpp"
 
 #include "engine/diagnostics.hpp"
 #include "engine/fields.hpp"
@@ -12,6 +13,7 @@
 #include "engine/solid_step.hpp"
 #include "engine/state.hpp"
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -91,6 +93,36 @@ struct FrameInfo {
     std::vector<float> energy_error_history; // relative energy error at the same times
 };
 
+// A pixel rectangle of the frame: x right from the left edge, y down from the top row.
+struct WindowRect {
+    float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+// What an interactive frame (hmps serve) adds to a drawing: input for ImGui, the controls
+// window(s), and optionally a second image without the controls (the movie's frame).
+struct InteractiveFrame {
+    // Called with the ImGui context current, before the frame's single NewFrame: feeds the
+    // queued input into ImGui::GetIO().
+    std::function<void()> feed_input;
+    // Called inside the frame after the overlay: draws the controls window(s) and returns their
+    // left edge in pixels (the frame's width if none). The camera frames the shell left of it
+    // and the colour bar moves beside it.
+    std::function<float()> controls;
+    // When set, also receives the frame as drawn without the controls' windows (and their
+    // popups): scene, overlay and colour bar, what `record` would write.
+    Image* without_controls = nullptr;
+};
+
+// How the last frame was drawn, for picking (render/picking.hpp) and input routing.
+struct DrawnView {
+    ViewTransform transform;
+    FrameBand band;
+    double displacement_scale = 1;
+    int width = 0, height = 0;
+    // The ImGui windows that take input (active, shown, not NoInputs), in pixels.
+    std::vector<WindowRect> input_windows;
+};
+
 class Renderer {
   public:
     // Needs a current context; compiles shaders and creates the framebuffers.
@@ -113,6 +145,13 @@ class Renderer {
     // The same into an image whose storage is reused from frame to frame.
     void draw(const Model& model, const State& state, const DrawOptions& options,
               const Camera& camera, const FrameInfo* overlay, Image& image);
+    // An interactive frame (interactive may be nullptr: the draw above). It is laid out in one
+    // ImGui pass, so a panel that changed size shows it a frame late (the input reaches the one
+    // frame that is drawn), and ImGui's clock is the real time since the last interactive frame,
+    // clamped to [1/240, 0.25] s (double clicks and key repeat need it).
+    void draw(const Model& model, const State& state, const DrawOptions& options,
+              const Camera& camera, const FrameInfo* overlay, Image& image,
+              const InteractiveFrame* interactive);
 
     // A solid block: its outer faces (DrawOptions::surface), coloured by displacement or
     // vertical_displacement (any other colour_field throws RenderError), masters, markers of
@@ -122,6 +161,12 @@ class Renderer {
                const Camera& camera, const FrameInfo* overlay);
     void draw(const SolidModel& model, const SolidState& state, const DrawOptions& options,
               const Camera& camera, const FrameInfo* overlay, Image& image);
+    void draw(const SolidModel& model, const SolidState& state, const DrawOptions& options,
+              const Camera& camera, const FrameInfo* overlay, Image& image,
+              const InteractiveFrame* interactive);
+
+    // The view, band and input windows of the last frame drawn (any overload).
+    const DrawnView& last_view() const;
 
   private:
     struct Impl;
