@@ -1,0 +1,68 @@
+// Who gets each pointer, wheel and key event of the page (SERVE.md §4.5): the owner of a
+// gesture is chosen at the press — an ImGui window of the frame the user saw, a grab (Shift +
+// left) or the camera — and kept until that button's release. Pure logic: no ImGui, no GL.
+#pragma once
+
+#include "render/camera_control.hpp"
+#include "render/drawn_view.hpp"
+#include "render/input_event.hpp"
+#include "render/picking.hpp"
+#include "render/renderer.hpp"
+
+#include <array>
+#include <optional>
+#include <vector>
+
+namespace hmps::serve {
+
+enum class Owner { none, imgui, grab, camera };
+
+// Keyboard shortcuts, reported when ImGui does not want the keyboard.
+enum Shortcut : int {
+    shortcut_pause_resume = ' ',
+    shortcut_step = '.',
+    shortcut_reset = 'r',
+    shortcut_frame_all = 'f'
+};
+
+struct RouterOutput { // what one batch of events asks for
+    // Hover moves always; presses/releases only of imgui-owned gestures; wheel over a window;
+    // keys and characters while ImGui wants the keyboard.
+    std::vector<render::InputEvent> to_imgui;
+    bool camera_changed = false;
+    std::optional<render::Ray> grab_press; // Shift+left press not over a window: pick this ray
+    std::optional<render::Ray> grab_move;  // while grabbing: the newest target ray
+    bool grab_release = false;
+    std::optional<render::Ray> centre_on; // double click not over a window: pick, centre on it
+    int keyboard_shortcut = 0;            // the last Shortcut of the batch, 0 none
+    std::vector<int> keyboard_shortcuts;  // all of them, in order
+};
+
+class InputRouter {
+  public:
+    // view: the DrawnView of the frame the user SAW (the last one sent), with its input windows.
+    RouterOutput route(const std::vector<render::InputEvent>& events, const render::DrawnView& view,
+                       render::Camera& camera, bool imgui_wants_keyboard, double now_seconds);
+    // The press ray of grab_press missed the shell: the gesture owns nothing until its release.
+    void grab_failed();
+    // The client is gone: ups for the buttons and keys ImGui holds, and the end of a grab.
+    RouterOutput release_all();
+    Owner owner(int button) const;
+
+    static constexpr double double_click_seconds = 0.3;
+    static constexpr double double_click_pixels = 4;
+
+  private:
+    enum class Drag { none, orbit, pan };
+    static constexpr int buttons = 3;
+    std::array<Owner, buttons> owner_{};
+    std::array<Drag, buttons> drag_{};
+    std::array<bool, static_cast<int>(render::Key::count)> key_held_{};
+    std::array<bool, static_cast<int>(render::Key::count)> key_to_imgui_{};
+    double pointer_x_ = 0, pointer_y_ = 0;
+    int modifiers_ = 0;
+    bool last_click_valid_ = false;
+    double last_click_time_ = 0, last_click_x_ = 0, last_click_y_ = 0;
+};
+
+} // namespace hmps::serve
