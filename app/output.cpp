@@ -110,6 +110,21 @@ std::string summary_json(const RunSummary& s) {
         json.end_object();
     }
     json.end_object();
+    json.key("changes").begin_array();
+    for (const ParameterChange& change : s.changes) {
+        json.begin_object();
+        json.key("step").value(change.step);
+        json.key("time").value(change.time);
+        if (change.reset) {
+            json.key("action").value("reset");
+        } else {
+            json.key("key").value(change.key);
+            json.key("value").value(change.value);
+            json.key("effect").value(effect_name(change.effect));
+        }
+        json.end_object();
+    }
+    json.end_array();
     json.end_object();
     return json.str();
 }

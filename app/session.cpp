@@ -429,7 +429,10 @@ RunSummary Session::summary() const {
     facts.static_tolerance = scene_.static_tolerance;
     facts.static_linear = scene_.static_linear;
     facts.static_method = scene_.static_method;
-    return std::visit([&](const auto& run) { return summarize_run(scene_, run, facts); }, run_);
+    RunSummary summary =
+        std::visit([&](const auto& run) { return summarize_run(scene_, run, facts); }, run_);
+    summary.changes = changes_;
+    return summary;
 }
 
 void Session::write_run_outputs(const std::filesystem::path& directory) const {

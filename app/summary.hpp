@@ -2,6 +2,8 @@
 // command line prints at the end.
 #pragma once
 
+#include "changes_log.hpp"
+
 #include "probe_analysis.hpp"
 #include "run.hpp"
 #include "scene.hpp"
@@ -56,6 +58,8 @@ struct RunSummary {
     double external_work = 0.0, dissipated = 0.0; // J, at the end
     std::optional<StaticSummary> static_solve;    // a static solve instead of a run
     std::vector<ProbeSummary> probes;
+    // The parameter changes and resets made while it ran, as in changes.jsonl.
+    std::vector<ParameterChange> changes;
 };
 
 struct RunFacts {

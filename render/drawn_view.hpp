@@ -1,10 +1,8 @@
 // What a drawn frame showed, kept so that input on that frame (picking, camera gestures, the
-// owner of a press) uses exactly the view the user saw. Renderer::last_view() fills it;
-// renderer.hpp only needs `struct DrawnView;` (last_view returns a reference), which keeps
-// this header (it includes camera_math.hpp, which includes renderer.hpp) free of a cycle.
+// owner of a press) uses exactly the view the user saw. Renderer::last_view() fills it.
 #pragma once
 
-#include "camera_math.hpp"
+#include "view_transform.hpp"
 
 #include <vector>
 
