@@ -310,6 +310,7 @@ void LiveServer::Impl::handle_set(int client, const std::string& key, const std:
              }
              const bool camera_key = key.starts_with("camera.");
              render = *settings;
+             if (key == "render.time_scale") host.set_time_scale(render.time_scale);
              if (camera_key) scene_camera = camera = settings->camera;
              for (ParameterInfo& info : parameters)
                  if (info.key == key) info.value = slider_value(info, value);
@@ -561,8 +562,6 @@ void LiveServer::Impl::apply_panel_actions() {
             break;
         case Kind::set:
             handle_set(0, action.key, action.value);
-            if (action.key == "render.time_scale")
-                host.set_time_scale(std::strtod(action.value.c_str(), nullptr));
             break;
         }
         view_changed = status_due = true;
