@@ -527,31 +527,33 @@ void LiveServer::Impl::apply_panel_actions() {
     using Kind = PanelAction::Kind;
     std::vector<PanelAction> done;
     done.swap(actions);
+    // The panel is the controller's: its errors go there.
+    const int controller = server->controller();
     for (const PanelAction& action : done) {
         switch (action.kind) {
         case Kind::pause:
-            handle_command(0, {"pause", 1});
+            handle_command(controller, {"pause", 1});
             break;
         case Kind::resume:
-            handle_command(0, {"resume", 1});
+            handle_command(controller, {"resume", 1});
             break;
         case Kind::step:
-            handle_command(0, {"step", action.count});
+            handle_command(controller, {"step", action.count});
             break;
         case Kind::reset:
-            handle_command(0, {"reset", 1});
+            handle_command(controller, {"reset", 1});
             break;
         case Kind::record_start:
-            start_recording(0);
+            start_recording(controller);
             break;
         case Kind::record_stop:
             stop_recording();
             break;
         case Kind::save_outputs:
-            handle_command(0, {"save_outputs", 1});
+            handle_command(controller, {"save_outputs", 1});
             break;
         case Kind::save_vtk:
-            handle_command(0, {"save_vtk", 1});
+            handle_command(controller, {"save_vtk", 1});
             break;
         case Kind::reset_view:
             camera = scene_camera;
@@ -561,7 +563,7 @@ void LiveServer::Impl::apply_panel_actions() {
             host.set_grab_stiffness(grab_stiffness);
             break;
         case Kind::set:
-            handle_set(0, action.key, action.value);
+            handle_set(controller, action.key, action.value);
             break;
         }
         view_changed = status_due = true;
