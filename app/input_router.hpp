@@ -55,12 +55,27 @@ class InputRouter {
   private:
     enum class Drag { none, orbit, pan };
     static constexpr int buttons = 3;
+    static constexpr int keys = static_cast<int>(render::Key::count);
+
+    void press(const render::InputEvent& event, const render::DrawnView& view, double now_seconds,
+               RouterOutput& out);
+    void release(const render::InputEvent& event, RouterOutput& out);
+    // The pointer moved to (x, y): the held camera drags and a grab follow it.
+    void move_to(double x, double y, const render::DrawnView& view, render::Camera& camera,
+                 RouterOutput& out);
+    void key(const render::InputEvent& event, bool imgui_wants_keyboard, RouterOutput& out);
+    void character(const render::InputEvent& event, bool imgui_wants_keyboard, RouterOutput& out);
+    // Ends the gesture of a held button: ImGui gets its up, a grab ends.
+    void end_gesture(int button, RouterOutput& out);
+
+    // A button is held from its press to its release, owned by owner_ (none after grab_failed).
+    std::array<bool, buttons> held_{};
     std::array<Owner, buttons> owner_{};
     std::array<Drag, buttons> drag_{};
-    std::array<bool, static_cast<int>(render::Key::count)> key_held_{};
-    std::array<bool, static_cast<int>(render::Key::count)> key_to_imgui_{};
+    std::array<bool, keys> key_held_{};
+    std::array<bool, keys> key_to_imgui_{}; // its press went to ImGui, so its release does too
     double pointer_x_ = 0, pointer_y_ = 0;
-    int modifiers_ = 0;
+    // The last left press that orbits, for a double click.
     bool last_click_valid_ = false;
     double last_click_time_ = 0, last_click_x_ = 0, last_click_y_ = 0;
 };

@@ -1,0 +1,106 @@
+#include "picking.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace hmps::render {
+
+namespace {
+
+glm::dvec3 drawn_position(const Model& model, const State& state, double scale, int master) {
+    const std::size_t k = 3 * static_cast<std::size_t>(master);
+    const glm::dvec3 reference(model.reference_position[k], model.reference_position[k + 1],
+                               model.reference_position[k + 2]);
+    const glm::dvec3 current(state.position[k], state.position[k + 1], state.position[k + 2]);
+    return reference + scale * (current - reference);
+}
+
+// A ray grazing the edge shared by two triangles must not slip between them through rounding.
+constexpr double edge_tolerance = 1e-12;
+
+} // namespace
+
+Ray pixel_ray(const DrawnView& view, double x, double y) {
+    const double width = std::max(view.width, 1), height = std::max(view.height, 1);
+    const double centre_x = std::floor(x) + 0.5, centre_y = std::floor(y) + 0.5;
+    // The inverse of to_pixel: normalised device coordinates, y up.
+    const double ndc_x = 2 * centre_x / width - 1, ndc_y = 1 - 2 * centre_y / height;
+    const glm::dmat4 unproject = glm::inverse(view.transform.projection * view.transform.view);
+    const glm::dvec4 near_clip = unproject * glm::dvec4(ndc_x, ndc_y, -1.0, 1.0);
+    const glm::dvec4 far_clip = unproject * glm::dvec4(ndc_x, ndc_y, 1.0, 1.0);
+    const glm::dvec3 near_point = glm::dvec3(near_clip) / near_clip.w;
+    const glm::dvec3 far_point = glm::dvec3(far_clip) / far_clip.w;
+    Ray ray;
+    ray.direction = glm::normalize(far_point - near_point);
+    const glm::dvec3& eye = view.transform.eye;
+    // Orthographic rays are parallel: start each on the eye's plane, so that "in front of the
+    // eye" means the same for both projections.
+    ray.origin = view.transform.orthographic
+                     ? near_point - glm::dot(near_point - eye, ray.direction) * ray.direction
+                     : eye;
+    return ray;
+}
+
+std::optional<Pick> pick_surface(const Model& model, const State& state, double displacement_scale,
+                                 const Ray& ray) {
+    if (state.position.size() != model.reference_position.size())
+        throw RenderError("picking: the state's positions do not match the model's masters");
+    if (model.surface_triangles.size() % 3 != 0)
+        throw RenderError("picking: surface_triangles is not 3 masters per triangle");
+    std::optional<Pick> nearest;
+    double nearest_distance = std::numeric_limits<double>::infinity();
+    const int triangles = static_cast<int>(model.surface_triangles.size() / 3);
+    for (int t = 0; t < triangles; ++t) {
+        const int* masters = &model.surface_triangles[3 * static_cast<std::size_t>(t)];
+        for (int c = 0; c < 3; ++c)
+            if (masters[c] < 0 || masters[c] >= model.masters)
+                throw RenderError("picking: surface triangle " + std::to_string(t) +
+                                  " names master " + std::to_string(masters[c]) + " of " +
+                                  std::to_string(model.masters));
+        const glm::dvec3 a = drawn_position(model, state, displacement_scale, masters[0]);
+        const glm::dvec3 b = drawn_position(model, state, displacement_scale, masters[1]);
+        const glm::dvec3 c = drawn_position(model, state, displacement_scale, masters[2]);
+        // Möller–Trumbore: origin + t d = a + u (b - a) + v (c - a), by Cramer's rule.
+        const glm::dvec3 edge1 = b - a, edge2 = c - a;
+        const glm::dvec3 p = glm::cross(ray.direction, edge2);
+        const double determinant = glm::dot(edge1, p);
+        // Parallel to the ray (or degenerate): |det| = |d · (e1 × e2)| at most |e1 × e2|.
+        if (!(std::fabs(determinant) > 1e-12 * glm::length(glm::cross(edge1, edge2)))) continue;
+        const double inverse = 1.0 / determinant;
+        const glm::dvec3 s = ray.origin - a;
+        const double u = glm::dot(s, p) * inverse;
+        if (u < -edge_tolerance || u > 1 + edge_tolerance) continue;
+        const glm::dvec3 q = glm::cross(s, edge1);
+        const double v = glm::dot(ray.direction, q) * inverse;
+        if (v < -edge_tolerance || u + v > 1 + edge_tolerance) continue;
+        const double distance = glm::dot(edge2, q) * inverse;
+        if (!(distance > 0) || !(distance < nearest_distance)) continue;
+        nearest_distance = distance;
+        Pick pick;
+        pick.triangle = t;
+        pick.masters = {masters[0], masters[1], masters[2]};
+        pick.weights = {1 - u - v, u, v};
+        pick.distance = distance;
+        pick.drawn_point = pick.weights[0] * a + pick.weights[1] * b + pick.weights[2] * c;
+        nearest = pick;
+    }
+    return nearest;
+}
+
+glm::dvec3 grab_target(const DrawnView& view, const Ray& ray, const glm::dvec3& drawn_point,
+                       const glm::dvec3& reference_point) {
+    const double scale = view.displacement_scale > 0 ? view.displacement_scale : 1.0;
+    const glm::dvec3 normal = glm::normalize(view.transform.target - view.transform.eye);
+    const double along = glm::dot(ray.direction, normal);
+    glm::dvec3 drawn_target = drawn_point;
+    // A ray of a drawn frame always points into the view (field of view < 180°); one along the
+    // plane would meet it at infinity, so the point stays where it is.
+    if (std::fabs(along) > 1e-12)
+        drawn_target =
+            ray.origin + (glm::dot(drawn_point - ray.origin, normal) / along) * ray.direction;
+    return reference_point + (drawn_target - reference_point) / scale;
+}
+
+} // namespace hmps::render
