@@ -66,8 +66,7 @@ std::optional<Pick> pick_surface(const Model& model, const State& state, double 
         const glm::dvec3 edge1 = b - a, edge2 = c - a;
         const glm::dvec3 p = glm::cross(ray.direction, edge2);
         const double determinant = glm::dot(edge1, p);
-        // Parallel to the ray (or degenerate): |det| = |d · (e1 × e2)| at most |e1 × e2|.
-        if (!(std::fabs(determinant) > 1e-12 * glm::length(glm::cross(edge1, edge2)))) continue;
+        if (determinant == 0) continue;
         const double inverse = 1.0 / determinant;
         const glm::dvec3 s = ray.origin - a;
         const double u = glm::dot(s, p) * inverse;
@@ -77,6 +76,10 @@ std::optional<Pick> pick_surface(const Model& model, const State& state, double 
         if (v < -edge_tolerance || u + v > 1 + edge_tolerance) continue;
         const double distance = glm::dot(edge2, q) * inverse;
         if (!(distance > 0) || !(distance < nearest_distance)) continue;
+        // A ray along the triangle's plane (or a degenerate triangle) meets it nowhere
+        // definite: |det| = |d · (e1 × e2)| is at most |e1 × e2|. Tested last, as it is the
+        // dearest and only the few candidates get here.
+        if (!(std::fabs(determinant) > 1e-12 * glm::length(glm::cross(edge1, edge2)))) continue;
         nearest_distance = distance;
         Pick pick;
         pick.triangle = t;

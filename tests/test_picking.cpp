@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 
 using namespace hmps;
 using namespace hmps::render;
@@ -213,13 +214,17 @@ TEST_CASE("pick time on the cantilever and on a 40 401-master plate", "[.pick-ti
         const DrawnView view = known_view(model, state, perspective_camera(), 1280, 720);
         int hits = 0, picks = 0;
         const auto start = std::chrono::steady_clock::now();
+        const std::clock_t cpu_start = std::clock();
         for (int y = 0; y < 720; y += 24)
             for (int x = 0; x < 1280; x += 32, ++picks)
                 hits += pick_surface(model, state, 1.0, pixel_ray(view, x, y)).has_value();
         const double seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        std::printf("pick: %d masters, %zu triangles: %.4f ms per pick (%d picks, %d hits)\n",
-                    model.masters, model.surface_triangles.size() / 3, 1e3 * seconds / picks, picks,
-                    hits);
+        const double cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+        // CPU time as well: on a shared machine the wall time includes waiting for a core.
+        std::printf("pick: %d masters, %zu triangles: %.4f ms wall, %.4f ms CPU per pick "
+                    "(%d picks, %d hits)\n",
+                    model.masters, model.surface_triangles.size() / 3, 1e3 * seconds / picks,
+                    1e3 * cpu_seconds / picks, picks, hits);
     }
 }
