@@ -6,12 +6,15 @@
 #include "drawn_view.hpp"
 
 #include "engine/model.hpp"
+#include "engine/solid_model.hpp"
+#include "engine/solid_step.hpp"
 #include "engine/state.hpp"
 
 #include <glm/glm.hpp>
 
 #include <array>
 #include <optional>
+#include <vector>
 
 namespace hmps::render {
 
@@ -36,6 +39,14 @@ struct Pick {
 // positions X + s (x − X) with s = displacement_scale; nullopt when the ray meets none.
 std::optional<Pick> pick_surface(const Model& model, const State& state, double displacement_scale,
                                  const Ray& ray);
+// A solid block: its outer faces as drawn (Pick::triangle counts the boundary's triangles,
+// render/solid_surface.hpp's solid_boundary order).
+std::optional<Pick> pick_surface(const SolidModel& model, const SolidState& state,
+                                 double displacement_scale, const Ray& ray);
+
+// Σ w p over the pick's three masters: with a model's reference_position the grabbed point's
+// reference position X_a (for grab_target), with a state's positions its true position x_a.
+glm::dvec3 attachment_point(const std::vector<double>& xyz, const Pick& pick);
 
 // Where a ray meets the plane through drawn_point perpendicular to the view direction
 // (eye → target), mapped from drawn to true coordinates: X_a + (t_drawn − X_a) / s, with

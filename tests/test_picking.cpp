@@ -2,6 +2,8 @@
 // the inverse of to_pixel through the pixel's centre, it meets the triangle under it at the
 // drawn positions X + s (x - X), and the grab target lies on the plane through the grabbed
 // point facing the viewer, mapped back to true coordinates.
+#include "engine/solid_model.hpp"
+#include "engine/solid_step.hpp"
 #include "input_test_support.hpp"
 #include "render/picking.hpp"
 
@@ -163,12 +165,8 @@ TEST_CASE("the grab target lies on the plane facing the viewer, in true coordina
         const Ray press = pixel_ray(view, pixel.x, pixel.y);
         const std::optional<Pick> pick = pick_surface(model, state, scale, press);
         REQUIRE(pick);
-        glm::dvec3 reference(0.0), current(0.0);
-        for (int c = 0; c < 3; ++c) {
-            reference +=
-                pick->weights[c] * master_position(model.reference_position, pick->masters[c]);
-            current += pick->weights[c] * master_position(state.position, pick->masters[c]);
-        }
+        const glm::dvec3 reference = attachment_point(model.reference_position, *pick);
+        const glm::dvec3 current = attachment_point(state.position, *pick);
         // Not moved yet: the target is the grabbed point itself, so the spring pulls nowhere.
         CHECK(glm::length(grab_target(view, press, pick->drawn_point, reference) - current) < 1e-9);
         // Dragged 40 px right and 25 px up.
@@ -183,6 +181,39 @@ TEST_CASE("the grab target lies on the plane facing the viewer, in true coordina
         CHECK(seen.y == Approx(std::floor(pixel.y - 25) + 0.5).margin(1e-6));
         // The true target is the drawn offset divided by the scale.
         CHECK(glm::length((target - current) - (drawn_target - pick->drawn_point) / scale) < 1e-9);
+    }
+}
+
+TEST_CASE("picking a solid block meets the outer face facing the eye", "[picking]") {
+    SolidSpec spec;
+    spec.size[0] = 2.0;
+    spec.size[1] = 1.0;
+    spec.size[2] = 0.5;
+    const SolidModel model = build_solid_model(spec);
+    SolidState state = make_solid_rest_state(model);
+    const double lift = 0.05, scale = 4.0;
+    for (int i = 0; i < model.masters; ++i)
+        state.position[3 * i + 2] += lift;
+    for (const double elevation : {30.0, -30.0}) { // from above: the top; from below: the bottom
+        Camera camera;
+        camera.elevation = elevation;
+        DrawnView view;
+        view.transform = view_transform(camera, point_bounds(model.reference_position),
+                                        static_cast<double>(width) / height);
+        view.width = width;
+        view.height = height;
+        view.displacement_scale = scale;
+        const double face_z = (elevation > 0 ? spec.size[2] : 0.0) + scale * lift;
+        const glm::dvec2 pixel = to_pixel(view.transform, {1.2, 0.4, face_z}, width, height);
+        const Ray ray = pixel_ray(view, pixel.x, pixel.y);
+        const std::optional<Pick> pick = pick_surface(model, state, scale, ray);
+        REQUIRE(pick);
+        CHECK(glm::length(pick->drawn_point - on_plane(ray, face_z)) < 1e-9);
+        for (const int master : pick->masters)
+            CHECK(model.reference_position[3 * master + 2] == (elevation > 0 ? spec.size[2] : 0.0));
+        CHECK(glm::length(attachment_point(state.position, *pick) -
+                          attachment_point(model.reference_position, *pick) -
+                          glm::dvec3(0, 0, lift)) < 1e-12);
     }
 }
 
