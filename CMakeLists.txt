@@ -58,6 +58,19 @@ add_custom_target(hmps_version
 target_sources(hmps_app PRIVATE ${HMPS_VERSION_SOURCE})
 add_dependencies(hmps_app hmps_version)
 
+# The page `hmps serve` hands out (app/web_assets.hpp), compiled in from assets/web/ so the
+# server reads no web root from disk; regenerated whenever one of the three files changes.
+set(HMPS_WEB_FILES ${CMAKE_SOURCE_DIR}/assets/web/index.html ${CMAKE_SOURCE_DIR}/assets/web/app.js
+    ${CMAKE_SOURCE_DIR}/assets/web/app.css)
+set(HMPS_WEB_SOURCE ${CMAKE_BINARY_DIR}/generated/web_assets.cpp)
+add_custom_command(OUTPUT ${HMPS_WEB_SOURCE}
+  COMMAND ${CMAKE_COMMAND} -DPAGE=${CMAKE_SOURCE_DIR}/assets/web/index.html
+          -DSCRIPT=${CMAKE_SOURCE_DIR}/assets/web/app.js -DSTYLE=${CMAKE_SOURCE_DIR}/assets/web/app.css
+          -DOUTPUT=${HMPS_WEB_SOURCE} -P ${CMAKE_SOURCE_DIR}/cmake/embed_web.cmake
+  DEPENDS ${HMPS_WEB_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_web.cmake
+  COMMENT "Embedding the web page (assets/web/)")
+target_sources(hmps_app PRIVATE ${HMPS_WEB_SOURCE})
+
 add_executable(hmps app/main.cpp)
 target_link_libraries(hmps PRIVATE hmps_app)
 
@@ -105,6 +118,16 @@ if(BUILD_TESTING)
   # ctest runs tests side by side; spinning OpenMP workers of one test would starve the
   # others on a 2-core machine (a 0.1 s test took 10 s), so idle workers sleep instead.
   catch_discover_tests(hmps_tests PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
+  # The page in headless Chromium against a real `hmps serve` (tests/browser/e2e.mjs, SERVE.md
+  # §6). It exits 77, which ctest shows as skipped, when Chromium, node or the npm packages
+  # (scripts/setup --browser) are missing.
+  # node is looked up when the test runs (through sh), so a missing node is a skip, not a
+  # "could not find executable" failure.
+  add_test(NAME browser_e2e
+           COMMAND sh -c "command -v node >/dev/null && exec node \"$@\"; echo 'browser_e2e: SKIPPED: node is not on PATH (scripts/setup --browser installs it)'; exit 77"
+                   browser_e2e ${CMAKE_SOURCE_DIR}/tests/browser/e2e.mjs $<TARGET_FILE:hmps>)
+  set_tests_properties(browser_e2e PROPERTIES SKIP_RETURN_CODE 77 LABELS browser TIMEOUT 120
+                       ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endif()
 
 # Shell against 3-D solid on the seed's cantilever (issue 5): nice ./build/hmps_shell_vs_solid
