@@ -468,11 +468,8 @@ void LiveServer::Impl::route_input(const InputBatch& batch) {
         }
     }
     if (routed.grab_move && grab && snapshot) {
-        glm::dvec3 reference{0.0};
-        for (int k = 0; k < 3; ++k)
-            for (int c = 0; c < 3; ++c)
-                reference[c] +=
-                    grab->weights[k] * snapshot->model->reference_position[3 * grab->masters[k] + c];
+        const glm::dvec3 reference =
+            render::attachment_point(snapshot->model->reference_position, *grab);
         const glm::dvec3 target =
             render::grab_target(shown_view, *routed.grab_move, grab->drawn_point, reference);
         host.move_grab({target.x, target.y, target.z});
@@ -646,12 +643,9 @@ void LiveServer::Impl::draw_grab(const DisplaySnapshot& snapshot) const {
     const double s = render.draw.displacement_scale;
     const auto drawn = [&](const std::array<double, 3>& point) {
         // Drawn coordinates of a true point near the attachment: X_a + s (x - X_a).
-        glm::dvec3 reference{0.0};
-        if (grab)
-            for (int k = 0; k < 3; ++k)
-                for (int c = 0; c < 3; ++c)
-                    reference[c] += grab->weights[k] *
-                                    snapshot.model->reference_position[3 * grab->masters[k] + c];
+        const glm::dvec3 reference =
+            grab ? render::attachment_point(snapshot.model->reference_position, *grab)
+                 : glm::dvec3(point[0], point[1], point[2]);
         const glm::dvec3 p{point[0], point[1], point[2]};
         return render::to_pixel(shown_view.transform, reference + s * (p - reference), width,
                                 height);
