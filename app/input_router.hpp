@@ -25,7 +25,12 @@ enum Shortcut : int {
     shortcut_frame_all = 'f'
 };
 
-struct RouterOutput { // what one batch of events asks for
+// What one batch of events asks for. The camera gestures are already applied to the camera
+// route() was given (camera_changed says so). The caller then, in this order: pushes to_imgui
+// to the ImGui adapter; picks grab_press (a miss: grab_failed(), and this output's grab_move
+// and grab_release are moot); aims the grab at grab_move through grab_target; ends it on
+// grab_release; picks centre_on and centres the camera on a hit; acts on the shortcuts.
+struct RouterOutput {
     // Hover moves always; presses/releases only of imgui-owned gestures; wheel over a window;
     // keys and characters while ImGui wants the keyboard.
     std::vector<render::InputEvent> to_imgui;

@@ -25,7 +25,8 @@ void pan(Camera& camera, const DrawnView& view, double dx_pixels, double dy_pixe
 // wheel_lines < 0 (scroll up, away from the user) moves the eye towards the target: distance
 // × 0.9 per line; > 0 moves it away. The distance stays positive and finite.
 void dolly(Camera& camera, const DrawnView& view, double wheel_lines);
-// The target moves to the point; the distance and the direction of view stay.
+// The target moves to the point, in drawn coordinates as the camera sees them (a Pick's
+// drawn_point); the distance and the direction of view stay.
 void centre_on(Camera& camera, const DrawnView& view, const glm::dvec3& point);
 
 } // namespace hmps::render

@@ -41,6 +41,10 @@ void check_same_picture(const std::vector<glm::dvec2>& a, const std::vector<glm:
     }
 }
 
+glm::dvec3 target_of(const Camera& camera) {
+    return {camera.target[0], camera.target[1], camera.target[2]};
+}
+
 } // namespace
 
 TEST_CASE("orbit turns the camera by 0.4 degrees per pixel", "[camera-control]") {
@@ -81,6 +85,7 @@ TEST_CASE("a look-at camera orbits from the eye it had", "[camera-control]") {
     const double eye[3] = {5.0 + 12.0, 5.0 - 9.0, 8.0}, target[3] = {5.0, 5.0, 0.0};
     std::copy(eye, eye + 3, camera.position);
     std::copy(target, target + 3, camera.target);
+    const Camera before_camera = camera;
     const DrawnView before = known_view(model, state, camera, width, height);
     orbit(camera, 0, 0);
     CHECK_FALSE(camera.look_at);
@@ -92,6 +97,12 @@ TEST_CASE("a look-at camera orbits from the eye it had", "[camera-control]") {
     const double azimuth = camera.azimuth;
     orbit(camera, 10, 0);
     CHECK(camera.azimuth == Approx(azimuth - 4.0).margin(1e-12));
+    // The other gestures convert it too: a dolly from the look-at distance.
+    Camera looking = before_camera;
+    dolly(looking, before, -1);
+    CHECK_FALSE(looking.look_at);
+    CHECK(looking.distance == Approx(0.9 * std::sqrt(144.0 + 81.0 + 64.0)).epsilon(1e-12));
+    CHECK(glm::length(target_of(looking) - glm::dvec3(5.0, 5.0, 0.0)) < 1e-12);
 }
 
 TEST_CASE("the first gesture on an automatic camera keeps the picture", "[camera-control]") {
@@ -129,8 +140,7 @@ TEST_CASE("pan moves the target by the pixel motion at the target's depth", "[ca
         // By the size of a pixel there: the view is 2 d tan(fov / 2) high at distance d.
         const double pixel_size =
             2 * camera.distance * std::tan(glm::radians(camera.field_of_view) / 2) / height;
-        const double shift = glm::length(
-            glm::dvec3(camera.target[0], camera.target[1], camera.target[2]) - old_target);
+        const double shift = glm::length(target_of(camera) - old_target);
         CHECK(shift == Approx(motion * pixel_size).epsilon(0.01));
         // The direction of view is kept.
         CHECK(glm::length(glm::normalize(after.transform.target - after.transform.eye) -
