@@ -454,6 +454,7 @@ void LiveServer::Impl::route_input(const InputBatch& batch) {
         imgui_input.push(event);
     const DisplaySnapshot* snapshot = shown_snapshot.get();
     const double scale = render.draw.displacement_scale;
+    bool missed = false; // the press ray missed the shell: the gesture owns nothing
     if (routed.grab_press && snapshot) {
         grab = render::pick_surface(*snapshot->model, snapshot->state, scale, *routed.grab_press);
         if (grab) {
@@ -465,9 +466,10 @@ void LiveServer::Impl::route_input(const InputBatch& batch) {
             host.grab(spring);
         } else {
             router.grab_failed();
+            missed = true;
         }
     }
-    if (routed.grab_move && grab && snapshot) {
+    if (routed.grab_move && grab && snapshot && !missed) {
         const glm::dvec3 reference =
             render::attachment_point(snapshot->model->reference_position, *grab);
         const glm::dvec3 target =
@@ -482,24 +484,27 @@ void LiveServer::Impl::route_input(const InputBatch& batch) {
         if (const auto hit =
                 render::pick_surface(*snapshot->model, snapshot->state, scale, *routed.centre_on))
             render::centre_on(camera, shown_view, hit->drawn_point);
-    switch (routed.keyboard_shortcut) {
-    case ' ':
-        if (snapshot && snapshot->running)
-            host.pause();
-        else
-            host.resume();
-        break;
-    case '.':
-        host.step(1);
-        break;
-    case 'r':
-        host.reset();
-        break;
-    case 'f':
-        camera = scene_camera;
-        break;
-    default:
-        break;
+    for (const int shortcut : routed.keyboard_shortcuts) {
+        switch (shortcut) {
+        case shortcut_pause_resume:
+            if (snapshot && snapshot->running)
+                host.pause();
+            else
+                host.resume();
+            break;
+        case shortcut_step:
+            host.step(1);
+            break;
+        case shortcut_reset:
+            host.reset();
+            grab.reset();
+            break;
+        case shortcut_frame_all:
+            camera = scene_camera;
+            break;
+        default:
+            break;
+        }
     }
     view_changed = true;
     last_change = Clock::now();
