@@ -96,6 +96,12 @@ target_link_libraries(hmps_throughput PRIVATE hmps_engine)
 add_executable(hmps_render_benchmark bench/render_benchmark.cpp)
 target_link_libraries(hmps_render_benchmark PRIVATE hmps_render)
 
+# A WebSocket client that streams from a running `hmps serve` as a browser would and prints
+# frames/s and the input-to-frame latency (bench/serve).
+add_executable(hmps_serve_client bench/serve_client.cpp tests/websocket_client.cpp)
+target_include_directories(hmps_serve_client PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(hmps_serve_client PRIVATE hmps_app)
+
 include(CTest)
 if(BUILD_TESTING)
   find_package(Catch2 2 REQUIRED)

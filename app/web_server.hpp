@@ -52,7 +52,7 @@ struct WebServerHandler {
     // after it became the controller.
     std::function<void(int client, ClientMessage message)> message;
     std::function<void(int client)> closed; // e.g. release a grab held by it
-    std::function<void()> ready;            // an ack gave some client room for a frame
+    std::function<void()> ready; // an ack (or a new client) gave some client room for a frame
 };
 
 class WebServer {
