@@ -4,6 +4,7 @@
 
 #include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
+#include <imgui_internal.h>
 
 #include <algorithm>
 #include <cmath>
@@ -77,6 +78,12 @@ void ImguiLayer::apply_style(bool light_background) {
 }
 
 void ImguiLayer::begin_frame(int width, int height, bool light_background) {
+    // ImGui only needs a positive step; nothing in a non-interactive frame animates.
+    begin_frame(width, height, light_background, 1.0f / 30.0f, {});
+}
+
+void ImguiLayer::begin_frame(int width, int height, bool light_background, float delta_time,
+                             const std::function<void()>& feed_input) {
     ImGui::SetCurrentContext(context_);
     // A frame left open by an exception thrown while drawing the last one.
     if (frame_open_) ImGui::EndFrame();
@@ -86,7 +93,9 @@ void ImguiLayer::begin_frame(int width, int height, bool light_background) {
     if (resized || light_style_ != (light_background ? 1 : 0)) apply_style(light_background);
     ImGuiIO& io = ImGui::GetIO();
     io.DisplaySize = ImVec2(static_cast<float>(width), static_cast<float>(height));
-    io.DeltaTime = 1.0f / 30.0f; // ImGui only needs a positive step; nothing here animates
+    io.DeltaTime = delta_time;
+    if (feed_input) feed_input();
+    controls_windows_.clear();
     ImGui_ImplOpenGL3_NewFrame();
     ImGui::NewFrame();
     frame_open_ = true;
@@ -101,6 +110,72 @@ void ImguiLayer::end_frame() {
     ImGui::Render();
     frame_open_ = false;
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+}
+
+namespace {
+
+bool begun_this_frame(const ImGuiWindow* window) {
+    return window->LastFrameActive == ImGui::GetFrameCount();
+}
+
+template <class Keep>
+ImDrawData part_of(const ImDrawData& all, std::vector<ImDrawList*>& lists, Keep keep) {
+    lists.clear();
+    ImDrawData part = all;
+    part.TotalVtxCount = part.TotalIdxCount = 0;
+    for (int i = 0; i < all.CmdListsCount; ++i)
+        if (keep(all.CmdLists[i])) {
+            lists.push_back(all.CmdLists[i]);
+            part.TotalVtxCount += all.CmdLists[i]->VtxBuffer.Size;
+            part.TotalIdxCount += all.CmdLists[i]->IdxBuffer.Size;
+        }
+    part.CmdLists = lists.data();
+    part.CmdListsCount = static_cast<int>(lists.size());
+    return part;
+}
+
+} // namespace
+
+void ImguiLayer::begin_controls() {
+    windows_before_controls_.clear();
+    for (ImGuiWindow* window : context_->Windows)
+        if (begun_this_frame(window)) windows_before_controls_.push_back(window);
+}
+
+void ImguiLayer::end_controls() {
+    const auto& before = windows_before_controls_;
+    for (ImGuiWindow* window : context_->Windows)
+        if (begun_this_frame(window) &&
+            std::find(before.begin(), before.end(), window) == before.end())
+            controls_windows_.push_back(window);
+}
+
+void ImguiLayer::end_frame_in_two_passes(const std::function<void()>& between) {
+    ImGui::Render();
+    frame_open_ = false;
+    const ImDrawData& all = *ImGui::GetDrawData();
+    const auto of_controls = [&](const ImDrawList* list) {
+        return std::any_of(controls_windows_.begin(), controls_windows_.end(),
+                           [&](const ImGuiWindow* window) { return window->DrawList == list; });
+    };
+    ImDrawData rest =
+        part_of(all, draw_lists_, [&](const ImDrawList* list) { return !of_controls(list); });
+    ImGui_ImplOpenGL3_RenderDrawData(&rest);
+    if (between) between();
+    ImDrawData controls = part_of(all, draw_lists_, of_controls);
+    ImGui_ImplOpenGL3_RenderDrawData(&controls);
+}
+
+void ImguiLayer::input_windows(std::vector<WindowRect>& rectangles) const {
+    rectangles.clear();
+    for (const ImGuiWindow* window : context_->Windows) {
+        // Active: ImGui's unused fallback "Debug" window is begun every frame, then deactivated.
+        if (!window->Active || window->Hidden || (window->Flags & ImGuiWindowFlags_NoInputs) ||
+            (window->Flags & ImGuiWindowFlags_ChildWindow))
+            continue;
+        rectangles.push_back({window->Pos.x, window->Pos.y, window->Pos.x + window->Size.x,
+                              window->Pos.y + window->Size.y});
+    }
 }
 
 } // namespace hmps::render

@@ -18,6 +18,7 @@
 #include "engine/solid_fields.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -144,6 +145,13 @@ struct Renderer::Impl {
     void colour_range(const DrawOptions& options, double time, double& lo, double& hi);
     const State& displayed(const Model& model, const State& state, double scale);
     FrameBand lay_out_text(const DrawOptions& options, const FrameInfo* info, double lo, double hi);
+    FrameBand lay_out_interactive(const DrawOptions& options, const FrameInfo* info, double lo,
+                                  double hi, const InteractiveFrame& interactive);
+    FrameBand begin_text(const DrawOptions& options, const FrameInfo* info, double lo, double hi,
+                         const InteractiveFrame* interactive, bool& text);
+    void finish_frame(bool text, const InteractiveFrame* interactive, Image& image);
+    void remember_view(const ViewTransform& transform, const FrameBand& band,
+                       const DrawOptions& options);
     void build_sprites(const Model& model, const State& state, const DrawOptions& options,
                        const FrameInfo* info);
     void draw_scene(const Model& model, const State& state, const DrawOptions& options,
@@ -177,6 +185,9 @@ struct Renderer::Impl {
     std::vector<Sprite> master_sprites, marker_sprites, slave_sprites;
     std::vector<GroundPlane> planes; // of the plane obstacles
     std::vector<std::uint8_t> staging;
+    DrawnView last_view;
+    // ImGui's clock in interactive frames.
+    std::optional<std::chrono::steady_clock::time_point> last_interactive_frame;
 };
 
 void Renderer::Impl::colour_range(const DrawOptions& options, double time, double& lo, double& hi) {
@@ -244,6 +255,83 @@ FrameBand Renderer::Impl::lay_out_text(const DrawOptions& options, const FrameIn
     // In a frame too small for its text, the text covers the shell rather than squeezing it
     // into a sliver.
     return band.right - band.left < 0.4 ? FrameBand{} : band;
+}
+
+// An interactive frame: one layout pass (a discarded pass would eat the input fed to it), the
+// overlay, then the controls, whose left edge the colour bar moves beside.
+FrameBand Renderer::Impl::lay_out_interactive(const DrawOptions& options, const FrameInfo* info,
+                                              double lo, double hi,
+                                              const InteractiveFrame& interactive) {
+    using clock = std::chrono::steady_clock;
+    const clock::time_point now = clock::now();
+    // Double clicks and key repeat need the real clock; a stalled frame must not jump
+    // ImGui's timers by seconds, nor may two frames in a row give it a zero step.
+    float delta_time = 1.0f / 30.0f;
+    if (last_interactive_frame)
+        delta_time = std::clamp(std::chrono::duration<float>(now - *last_interactive_frame).count(),
+                                1.0f / 240.0f, 0.25f);
+    last_interactive_frame = now;
+    imgui.begin_frame(width, height, is_light(options.background), delta_time,
+                      interactive.feed_input);
+    FrameBand band;
+    if (options.overlay && info)
+        band.left = draw_overlay(*info, overlay_layout(height, imgui.text_height()),
+                                 imgui.text_height(), options.displacement_scale) /
+                    width;
+    float controls_left = static_cast<float>(width);
+    if (interactive.controls) {
+        imgui.begin_controls();
+        controls_left = std::clamp(interactive.controls(), 0.0f, static_cast<float>(width));
+        imgui.end_controls();
+    }
+    band.right = controls_left / width;
+    if (options.colour_bar && options.colour_field)
+        band.right =
+            draw_colour_bar({*options.colour_field, lo, hi}, static_cast<int>(controls_left),
+                            height, imgui.text_height(), is_light(options.background)) /
+            width;
+    if (band.right - band.left >= 0.4) return band;
+    // Too narrow between the overlay and the controls: the overlay, which takes no input, may
+    // cover the shell, the controls should not.
+    return band.right >= 0.4 ? FrameBand{0.0, band.right} : FrameBand{};
+}
+
+// Starts the ImGui frame when the frame has text or is interactive (text says which); returns
+// the band left to the shell.
+FrameBand Renderer::Impl::begin_text(const DrawOptions& options, const FrameInfo* info, double lo,
+                                     double hi, const InteractiveFrame* interactive, bool& text) {
+    if (interactive) {
+        text = true;
+        return lay_out_interactive(options, info, lo, hi, *interactive);
+    }
+    text = (options.colour_bar && options.colour_field) || (options.overlay && info);
+    return text ? lay_out_text(options, info, lo, hi) : FrameBand{};
+}
+
+// Draws the ImGui frame over the resolved scene and reads the frame back. The resolved
+// framebuffer is single-sample and read_back does not resolve again, so the controls drawn
+// after the first read-back land on top of what it read and the second one reads both.
+void Renderer::Impl::finish_frame(bool text, const InteractiveFrame* interactive, Image& image) {
+    if (!interactive) {
+        if (text) imgui.end_frame();
+        targets.read_back(image, staging);
+        last_view.input_windows.clear();
+        return;
+    }
+    imgui.end_frame_in_two_passes([&] {
+        if (interactive->without_controls)
+            targets.read_back(*interactive->without_controls, staging);
+    });
+    targets.read_back(image, staging);
+    imgui.input_windows(last_view.input_windows);
+}
+
+void Renderer::Impl::remember_view(const ViewTransform& transform, const FrameBand& band,
+                                   const DrawOptions& options) {
+    last_view.transform = transform;
+    last_view.band = band;
+    last_view.displacement_scale = options.displacement_scale;
+    last_view.width = width, last_view.height = height;
 }
 
 void Renderer::Impl::build_sprites(const Model& model, const State& state,
@@ -442,6 +530,12 @@ Image Renderer::draw(const Model& model, const State& state, const DrawOptions& 
 
 void Renderer::draw(const Model& model, const State& state, const DrawOptions& options,
                     const Camera& camera, const FrameInfo* overlay, Image& image) {
+    draw(model, state, options, camera, overlay, image, nullptr);
+}
+
+void Renderer::draw(const Model& model, const State& state, const DrawOptions& options,
+                    const Camera& camera, const FrameInfo* overlay, Image& image,
+                    const InteractiveFrame* interactive) {
     Impl& m = *impl_;
     m.context.make_current();
     check_options(options, m.max_samples);
@@ -455,15 +549,15 @@ void Renderer::draw(const Model& model, const State& state, const DrawOptions& o
     }
     // The text goes first: the colour bar's and the panel's widths decide where the camera
     // frames the shell.
-    const bool text = (options.colour_bar && options.colour_field) || (options.overlay && overlay);
-    const FrameBand band = text ? m.lay_out_text(options, overlay, lo, hi) : FrameBand{};
+    bool text = false;
+    const FrameBand band = m.begin_text(options, overlay, lo, hi, interactive, text);
     const State& drawn = m.displayed(model, state, options.displacement_scale);
     const Bounds framing = framing_bounds(model, drawn);
     const ViewTransform transform =
         view_transform(camera, framing, static_cast<double>(m.width) / m.height, band);
     m.draw_scene(model, drawn, options, overlay, framing, transform, lo, hi);
-    if (text) m.imgui.end_frame();
-    m.targets.read_back(image, m.staging);
+    m.remember_view(transform, band, options);
+    m.finish_frame(text, interactive, image);
 }
 
 Image Renderer::draw(const SolidModel& model, const SolidState& state, const DrawOptions& options,
@@ -475,6 +569,12 @@ Image Renderer::draw(const SolidModel& model, const SolidState& state, const Dra
 
 void Renderer::draw(const SolidModel& model, const SolidState& state, const DrawOptions& options,
                     const Camera& camera, const FrameInfo* overlay, Image& image) {
+    draw(model, state, options, camera, overlay, image, nullptr);
+}
+
+void Renderer::draw(const SolidModel& model, const SolidState& state, const DrawOptions& options,
+                    const Camera& camera, const FrameInfo* overlay, Image& image,
+                    const InteractiveFrame* interactive) {
     Impl& m = *impl_;
     m.context.make_current();
     check_options(options, m.max_samples);
@@ -486,16 +586,20 @@ void Renderer::draw(const SolidModel& model, const SolidState& state, const Draw
         solid_master_field(model, state, *options.colour_field, m.field_values);
         m.colour_range(options, state.time, lo, hi);
     }
-    const bool text = (options.colour_bar && options.colour_field) || (options.overlay && overlay);
-    const FrameBand band = text ? m.lay_out_text(options, overlay, lo, hi) : FrameBand{};
+    bool text = false;
+    const FrameBand band = m.begin_text(options, overlay, lo, hi, interactive, text);
     const std::vector<double>& drawn = m.displayed(model, state, options.displacement_scale);
     const Bounds framing = framing_bounds(point_bounds(model.reference_position),
                                           point_bounds(drawn), smallest_spacing(model));
     const ViewTransform transform =
         view_transform(camera, framing, static_cast<double>(m.width) / m.height, band);
     m.draw_solid_scene(model, drawn, options, overlay, framing, transform, lo, hi);
-    if (text) m.imgui.end_frame();
-    m.targets.read_back(image, m.staging);
+    m.remember_view(transform, band, options);
+    m.finish_frame(text, interactive, image);
+}
+
+const DrawnView& Renderer::last_view() const {
+    return impl_->last_view;
 }
 
 } // namespace hmps::render
