@@ -66,7 +66,9 @@ struct PanelAction {
 // --test-hooks; a slider's is its frame, not its label. Names: the scene key where there is one
 // ("damping.mass", "material.young", "render.time_scale", "render.field", ...), else "pause",
 // "resume", "step1", "step10", "step100", "reset", "reset_confirm", "reset_cancel", "apply_reset",
-// "record", "stop", "save_outputs", "save_vtk", "reset_view", "grab_stiffness".
+// "record", "stop", "save_outputs", "save_vtk", "reset_view", "grab_stiffness"; the section
+// headers "section_parameters", "section_display", "section_view"; the open field combo's
+// entries "render.field:<field>".
 // Returns the window's left edge in pixels.
 float draw_controls(const PanelState& state, std::vector<PanelAction>& actions,
                     std::map<std::string, render::WindowRect>* widgets);
