@@ -94,6 +94,10 @@ target_link_libraries(hmps_throughput PRIVATE hmps_engine)
 add_executable(hmps_render_benchmark bench/render_benchmark.cpp)
 target_link_libraries(hmps_render_benchmark PRIVATE hmps_render)
 
+# The frame thread's costs in `hmps serve`: interactive draws with the controls, JPEG encoding.
+add_executable(hmps_serve_frame_benchmark bench/serve_frame_benchmark.cpp)
+target_link_libraries(hmps_serve_frame_benchmark PRIVATE hmps_app)
+
 include(CTest)
 if(BUILD_TESTING)
   find_package(Catch2 2 REQUIRED)
