@@ -45,16 +45,16 @@ void ImguiInput::feed(ImGuiIO& io) {
     for (const InputEvent& e : queue_) {
         if (e.kind != InputEvent::Kind::character) {
 #if IMGUI_VERSION_NUM >= 18900
-            io.AddKeyEvent(ImGuiMod_Shift, (e.modifiers & shift) != 0);
-            io.AddKeyEvent(ImGuiMod_Ctrl, (e.modifiers & ctrl) != 0);
-            io.AddKeyEvent(ImGuiMod_Alt, (e.modifiers & alt) != 0);
-            io.AddKeyEvent(ImGuiMod_Super, (e.modifiers & meta) != 0);
+            constexpr ImGuiKey mod_shift = ImGuiMod_Shift, mod_ctrl = ImGuiMod_Ctrl,
+                               mod_alt = ImGuiMod_Alt, mod_super = ImGuiMod_Super;
 #else
-            io.AddKeyModsEvent(((e.modifiers & shift) ? ImGuiKeyModFlags_Shift : 0) |
-                               ((e.modifiers & ctrl) ? ImGuiKeyModFlags_Ctrl : 0) |
-                               ((e.modifiers & alt) ? ImGuiKeyModFlags_Alt : 0) |
-                               ((e.modifiers & meta) ? ImGuiKeyModFlags_Super : 0));
+            constexpr ImGuiKey mod_shift = ImGuiKey_ModShift, mod_ctrl = ImGuiKey_ModCtrl,
+                               mod_alt = ImGuiKey_ModAlt, mod_super = ImGuiKey_ModSuper;
 #endif
+            io.AddKeyEvent(mod_shift, (e.modifiers & shift) != 0);
+            io.AddKeyEvent(mod_ctrl, (e.modifiers & ctrl) != 0);
+            io.AddKeyEvent(mod_alt, (e.modifiers & alt) != 0);
+            io.AddKeyEvent(mod_super, (e.modifiers & meta) != 0);
         }
         switch (e.kind) {
         case InputEvent::Kind::move:
