@@ -118,6 +118,10 @@ add_executable(hmps_serve_client bench/serve_client.cpp tests/websocket_client.c
 target_include_directories(hmps_serve_client PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(hmps_serve_client PRIVATE hmps_app)
 
+# The frame thread's costs in `hmps serve`: interactive draws with the controls, JPEG encoding.
+add_executable(hmps_serve_frame_benchmark bench/serve_frame_benchmark.cpp)
+target_link_libraries(hmps_serve_frame_benchmark PRIVATE hmps_app)
+
 include(CTest)
 if(BUILD_TESTING)
   find_package(Catch2 2 REQUIRED)
