@@ -77,7 +77,8 @@ void Run::advance_to_step(long long end_step) {
 
 void Run::step_engine(long long count) {
     double time = state_.time;
-    advance(model_, state_, record_.settings().dt, count, probe_masters_, probe_positions_);
+    advance(model_, state_, record_.settings().dt, count, probe_masters_, probe_positions_,
+            spring_ ? &*spring_ : nullptr);
     const std::size_t probes = probe_masters_.size();
     for (long long k = 0; k < count; ++k) {
         time += record_.settings().dt; // as the engine sums it: the same times to the bit
@@ -233,16 +234,39 @@ void Run::restore(const ArchiveReader& archive) {
     });
     record_.restore(archive);
     state_ = std::move(state);
+    // The restored forces are the saved run's, without this spring's last pull.
+    if (spring_) spring_->force = {};
 }
 
 void Run::change(const std::function<void(Model&, State&, RunSettings&)>& edit) {
     RunSettings settings = record_.settings();
     const int masters = model_.masters, slaves = model_.slaves;
+    // The edit may recompute the forces without the spring: it lets go first, and pulls again
+    // from the next step end on.
+    if (spring_) withdraw_pointer_spring(model_, state_, *spring_);
     edit(model_, state_, settings);
     if (model_.masters != masters || model_.slaves != slaves)
         throw std::logic_error("Run::change: another lattice (" + std::to_string(model_.masters) +
                                " masters, was " + std::to_string(masters) + ")");
     record_.set_settings(settings, state_.step, state_.time);
+}
+
+void Run::set_pointer_spring(std::optional<PointerSpring> spring) {
+    if (!spring) {
+        if (spring_) withdraw_pointer_spring(model_, state_, *spring_);
+        spring_.reset();
+        return;
+    }
+    check_pointer_spring(model_, *spring);
+    // The same attachment keeps the force it applied (it is in state.force); another one
+    // starts without.
+    if (spring_ && spring_->spring.masters == spring->masters &&
+        spring_->spring.weights == spring->weights) {
+        spring_->spring = *spring;
+        return;
+    }
+    if (spring_) withdraw_pointer_spring(model_, state_, *spring_);
+    spring_ = HeldPointerSpring{*spring, {}};
 }
 
 } // namespace hmps

@@ -8,9 +8,11 @@
 
 #include "engine/diagnostics.hpp"
 #include "engine/newton_static.hpp"
+#include "engine/pointer_spring.hpp"
 #include "engine/state.hpp"
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -72,6 +74,13 @@ class Run {
     void save(ArchiveWriter& archive) const;
     void restore(const ArchiveReader& archive);
 
+    // Between steps: a grab's pointer spring (engine/pointer_spring.hpp) held from the next
+    // step on, a new target or stiffness for the one held, or none (a release: the step goes
+    // back to what it was without, its bare kernel included). Throws std::invalid_argument for
+    // a spring that does not fit the model. Not saved in checkpoints: an interactive input.
+    void set_pointer_spring(std::optional<PointerSpring> spring);
+    const std::optional<HeldPointerSpring>& pointer_spring() const { return spring_; }
+
   private:
     template <class Body> friend void advance_run_to_step(Body&, RunRecord&, long long, long long);
     static EnergyTerms terms(const Energies& e) {
@@ -91,6 +100,7 @@ class Run {
     // The probes' masters and their positions after each step of one engine call.
     std::vector<int> probe_masters_;
     std::vector<double> probe_positions_;
+    std::optional<HeldPointerSpring> spring_;
 };
 
 } // namespace hmps

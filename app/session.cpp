@@ -117,6 +117,7 @@ const Run& Session::run() const {
 }
 
 Run& Session::mutable_run() {
+    ++model_revision_; // the caller may change the model
     if (Run* run = std::get_if<Run>(&run_)) return *run;
     throw std::logic_error("Session::mutable_run(): " + scene_.file + " is a [solid] scene");
 }
@@ -238,6 +239,7 @@ void Session::solve_static() {
 }
 
 void Session::rebuild() {
+    ++model_revision_;
     run_ = build_run();
     failure_.clear();
     static_result_.reset();
@@ -325,6 +327,7 @@ void Session::set(const std::string& key, const std::string& value) {
     }
     overrides_ = std::move(overrides);
     changes_.push_back(change);
+    if (change.effect != Effect::display) ++model_revision_;
 }
 
 void Session::replay(const std::vector<ParameterChange>& changes, const std::string& file) {
@@ -524,6 +527,7 @@ void Session::restore(const ArchiveReader& checkpoint) {
     dt_stable_ = limits[1];
     std::visit([&](auto& run) { run.restore(checkpoint); }, run_);
     failure_.clear();
+    ++model_revision_;
 }
 
 void Session::draw_from(std::filesystem::path directory, std::vector<CheckpointEntry> saved) {
@@ -537,6 +541,14 @@ void Session::restore_saved_before(long long end_step) {
     for (const CheckpointEntry& entry : saved_)
         if (entry.step <= end_step && entry.step > steps()) nearest = &entry;
     if (nearest) restore(read_checkpoint(saved_directory_ / nearest->file));
+}
+
+void Session::set_pointer_spring(std::optional<PointerSpring> spring) {
+    Run* run = std::get_if<Run>(&run_);
+    if (!run)
+        throw std::logic_error("Session::set_pointer_spring(): " + scene_.file +
+                               " is a [solid] scene");
+    run->set_pointer_spring(std::move(spring));
 }
 
 } // namespace hmps

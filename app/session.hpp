@@ -20,6 +20,7 @@
 #include "render/offscreen_context.hpp"
 #include "render/renderer.hpp"
 
+#include <cstdint>
 #include <deque>
 #include <filesystem>
 #include <memory>
@@ -152,6 +153,18 @@ class Session {
     // steps on from there, instead of stepping all the way.
     void draw_from(std::filesystem::path directory, std::vector<CheckpointEntry> saved);
 
+    // What the overlay shows of the current state (time, energies, probe plots).
+    render::FrameInfo frame_info() const;
+    // A grab's pointer spring held by the shell run from the next step on, or none
+    // (Run::set_pointer_spring). A reset or a restart key ends it: the new run holds none.
+    // Throws std::logic_error for a [solid] scene, std::invalid_argument for a spring that
+    // does not fit the model.
+    void set_pointer_spring(std::optional<PointerSpring> spring);
+    // Counts the times the model may have been replaced or edited (reset, a non-display
+    // set(), a restore, mutable_run()): a front end copying the model for another thread
+    // copies it again only when this changed.
+    std::uint64_t model_revision() const { return model_revision_; }
+
   private:
     // The run at t = 0; sets lattice_, dt_stable_ and dt_elastic_, which are declared before
     // run_ for it.
@@ -168,7 +181,6 @@ class Session {
     void make_due_changes();
     // A change of any effect but display, without logging it.
     void apply(const ParameterChange& change);
-    render::FrameInfo frame_info() const;
     const Timeseries& timeseries() const;
     const std::vector<Probe>& probes() const;
 
@@ -197,6 +209,8 @@ class Session {
     long long checkpoints_taken_ = 0; // k of the last k * interval written or passed
     std::filesystem::path saved_directory_;
     std::vector<CheckpointEntry> saved_;
+
+    std::uint64_t model_revision_ = 0;
 
     std::unique_ptr<render::OffscreenContext> context_;
     std::unique_ptr<render::Renderer> renderer_;

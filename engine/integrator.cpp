@@ -28,8 +28,8 @@ void drift_master(const Model& model, State& state, int i, double dt, bool small
 
 } // namespace
 
-void step(const Model& model, State& state, double dt) {
-    if (model.bare_kernel()) {
+void step(const Model& model, State& state, double dt, HeldPointerSpring* spring) {
+    if (model.bare_kernel() && !spring) {
         advance(model, state, dt, 1);
         return;
     }
@@ -64,6 +64,7 @@ void step(const Model& model, State& state, double dt) {
     if (!model.loads.empty())
         apply_loads(model, state, dt); // at t + dt, half-step velocities for the work
     if (model.contact.active()) add_contact_forces(model, state); // at t + dt: symplectic
+    if (spring) apply_pointer_spring(model, state, *spring, dt);
     if (prescribed) finish_prescribed_step(model, state, dt);
     kernel::kick_pass(model, state, half);
     if (friction) apply_friction(model, state, half, 0.0); // normal forces at t + dt
@@ -85,11 +86,12 @@ void copy_watched(const State& state, std::span<const int> watched, std::size_t 
 } // namespace
 
 void advance(const Model& model, State& state, double dt, long long count,
-             std::span<const int> watched, std::span<double> watched_positions) {
+             std::span<const int> watched, std::span<double> watched_positions,
+             HeldPointerSpring* spring) {
     if (count <= 0) return;
-    if (!model.bare_kernel()) {
+    if (!model.bare_kernel() || spring) {
         for (long long k = 0; k < count; ++k) {
-            step(model, state, dt);
+            step(model, state, dt, spring);
             for (std::size_t w = 0; w < watched.size(); ++w)
                 copy_watched(state, watched, w, k, watched_positions);
         }
