@@ -118,14 +118,16 @@ if(BUILD_TESTING)
   # ctest runs tests side by side; spinning OpenMP workers of one test would starve the
   # others on a 2-core machine (a 0.1 s test took 10 s), so idle workers sleep instead.
   catch_discover_tests(hmps_tests PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
-  # The page in headless Chromium against a real `hmps serve` (tests/browser/e2e.mjs, SERVE.md
-  # §6). It exits 77, which ctest shows as skipped, when Chromium, node or the npm packages
-  # (scripts/setup --browser) are missing.
-  # node is looked up when the test runs (through sh), so a missing node is a skip, not a
-  # "could not find executable" failure.
-  add_test(NAME browser_e2e
-           COMMAND sh -c "command -v node >/dev/null && exec node \"$@\"; echo 'browser_e2e: SKIPPED: node is not on PATH (scripts/setup --browser installs it)'; exit 77"
-                   browser_e2e ${CMAKE_SOURCE_DIR}/tests/browser/e2e.mjs $<TARGET_FILE:hmps>)
+  # The page in headless Chromium (tests/browser/, SERVE.md §6): browser_page against a fake
+  # server in node (the page's own logic), browser_e2e against a real `hmps serve`. Each exits
+  # 77, which ctest shows as skipped, when Chromium or the npm packages (scripts/setup
+  # --browser) are missing; node is looked up when the test runs (node_or_skip.sh), so a
+  # missing node is a skip too, not a "could not find executable" failure.
+  set(HMPS_NODE_OR_SKIP sh ${CMAKE_SOURCE_DIR}/tests/browser/node_or_skip.sh)
+  add_test(NAME browser_page COMMAND ${HMPS_NODE_OR_SKIP} ${CMAKE_SOURCE_DIR}/tests/browser/page.mjs)
+  add_test(NAME browser_e2e COMMAND ${HMPS_NODE_OR_SKIP} ${CMAKE_SOURCE_DIR}/tests/browser/e2e.mjs
+                                    $<TARGET_FILE:hmps>)
+  set_tests_properties(browser_page PROPERTIES SKIP_RETURN_CODE 77 LABELS browser TIMEOUT 60)
   set_tests_properties(browser_e2e PROPERTIES SKIP_RETURN_CODE 77 LABELS browser TIMEOUT 120
                        ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endif()

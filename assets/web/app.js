@@ -208,7 +208,11 @@
 
     canvas.addEventListener("pointerdown", (event) => {
         canvas.focus();
-        canvas.setPointerCapture(event.pointerId);
+        try {
+            canvas.setPointerCapture(event.pointerId);
+        } catch (error) {
+            // The pointer is already gone (released before this handler ran): nothing to capture.
+        }
         event.preventDefault();
         queueMove(event);
         pointerButton(event, true);

@@ -25,23 +25,9 @@ import http from "node:http";
 import os from "node:os";
 import path from "node:path";
 import readline from "node:readline";
-import { fileURLToPath } from "node:url";
+import { Failure, check, chromiumArguments, chromiumPath, puppeteerOrSkip, repository, sleep, waitFor } from "./support.mjs";
 
-const SKIP = 77;
-const here = path.dirname(fileURLToPath(import.meta.url));
-const repository = path.resolve(here, "..", "..");
-const chromiumPath = process.env.HMPS_CHROMIUM || "/usr/lib/chromium/chromium";
 const name = "browser_e2e";
-
-function skip(reason) {
-    console.log(`${name}: SKIPPED: ${reason}`);
-    process.exit(SKIP);
-}
-
-class Failure extends Error {}
-function check(condition, message) {
-    if (!condition) throw new Failure(message);
-}
 
 function parseArguments(argv) {
     const options = {
@@ -75,7 +61,6 @@ function parseArguments(argv) {
     return options;
 }
 
-const sleep = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
 
 function percentile(values, fraction) {
     if (values.length === 0) return NaN;
@@ -172,24 +157,6 @@ function upgradeHeaders(origin, host) {
 }
 
 // --- the page ----------------------------------------------------------------------------------
-
-// Waits until predicate(arg) is truthy in the page and returns its value; a timeout names what
-// was awaited and shows the page's state.
-async function waitFor(page, what, predicate, arg, timeout = 15000) {
-    try {
-        const handle = await page.waitForFunction(predicate, { timeout, polling: 50 }, arg);
-        return await handle.jsonValue();
-    } catch (error) {
-        let state = "(page unreadable)";
-        try {
-            state = await page.evaluate(() => JSON.stringify({
-                connection: window.hmps.connection, drawn: window.hmps.drawn,
-                lastHeader: window.hmps.lastHeader, errors: window.hmps.errors, status: window.hmps.status,
-            }));
-        } catch (ignored) { /* the page itself is gone: the message says so */ }
-        throw new Failure(`timed out after ${timeout / 1000} s waiting for ${what}: ${error.message.split("\n")[0]}; page: ${state.slice(0, 2000)}`);
-    }
-}
 
 const pageState = (page) => page.evaluate(() => ({
     status: window.hmps.status, hello: window.hmps.hello, drawn: window.hmps.drawn,
@@ -527,15 +494,7 @@ async function main() {
         console.error(`${name}: ${error.message}`);
         return 2;
     }
-    try {
-        fs.accessSync(chromiumPath, fs.constants.X_OK);
-    } catch (error) {
-        skip(`no Chromium at ${chromiumPath} (scripts/setup --browser installs Debian's chromium)`);
-    }
-    if (!fs.existsSync(path.join(here, "node_modules", "puppeteer-core", "package.json"))) {
-        skip(`no ${path.join(here, "node_modules", "puppeteer-core")} (scripts/setup --browser runs npm ci there)`);
-    }
-    const { default: puppeteer } = await import("puppeteer-core");
+    const puppeteer = await puppeteerOrSkip(name);
     check(fs.existsSync(options.hmps), `no hmps executable at ${options.hmps} (build it first)`);
 
     const work = fs.mkdtempSync(path.join(os.tmpdir(), "hmps-e2e-"));
@@ -550,8 +509,7 @@ async function main() {
     try {
         await readUrl(server);
         browser = await puppeteer.launch({
-            executablePath: chromiumPath, headless: true,
-            args: ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"],
+            executablePath: chromiumPath, headless: true, args: chromiumArguments,
         });
         const page = await browser.newPage();
         page.on("pageerror", (error) => pageErrors.push(error.message));
