@@ -130,7 +130,8 @@ async function readUrl(server) {
 // GET path with headers; resolves {status, headers} for an answer or a 101 upgrade.
 function get(port, requestPath, headers = {}) {
     return new Promise((resolve, reject) => {
-        const request = http.request({ host: "127.0.0.1", port, path: requestPath, method: "GET", headers });
+        // A connection of its own for each request (agent: false): a refused upgrade may close it.
+        const request = http.request({ host: "127.0.0.1", port, path: requestPath, method: "GET", headers, agent: false });
         request.setTimeout(10000, () => request.destroy(new Error(`GET ${requestPath}: no answer within 10 s`)));
         request.on("upgrade", (response, socket) => {
             socket.destroy();
@@ -140,7 +141,7 @@ function get(port, requestPath, headers = {}) {
             response.resume();
             response.on("end", () => resolve({ status: response.statusCode, headers: response.headers }));
         });
-        request.on("error", reject);
+        request.on("error", (error) => reject(new Failure(`GET ${requestPath}: ${error.message}`)));
         request.end();
     });
 }
@@ -354,21 +355,36 @@ async function grabPullsTip(page, options, figures) {
     check(status.probe && typeof status.probe.uz === "number", `status has no probe.uz: ${JSON.stringify(status.probe)}`);
     const before = status.probe.uz;
     const geometry = await canvasGeometry(page);
-    const tip = onPage(geometry, status.probe_pixel[0], status.probe_pixel[1]);
-    const pull = Math.min(80, options.height - 1 - status.probe_pixel[1]);
+    const pull = Math.min(80, options.height - 1 - status.probe_pixel[1] - 4);
     check(pull >= 40, `the probe pixel ${status.probe_pixel} is too near the bottom edge to drag 40 px down`);
+    // The tip is on the plate's free edge, so the ray through its pixel may just miss the
+    // surface: then the press grabs nothing and the next try goes 4 px to a side.
     await page.keyboard.down("Shift");
-    await page.mouse.move(tip.x, tip.y);
-    await page.mouse.down();
+    let grabbedAt = null;
+    for (const [ox, oy] of [[0, 0], [-4, 0], [4, 0], [0, -4], [0, 4], [-4, -4], [4, -4], [-4, 4], [4, 4]]) {
+        const at = onPage(geometry, status.probe_pixel[0] + ox, status.probe_pixel[1] + oy);
+        await page.mouse.move(at.x, at.y);
+        await page.mouse.down();
+        const pressed = await inputApplied(page, "the Shift-press on the tip");
+        const after = await statusFor(page, pressed.frame, "the Shift-press on the tip");
+        if (after.grab && after.grab.active) {
+            grabbedAt = { at, offset: [ox, oy] };
+            break;
+        }
+        await page.mouse.up();
+        await inputApplied(page, "the release of a press that grabbed nothing");
+    }
+    check(grabbedAt, `a Shift-press on the tip's pixel ${status.probe_pixel} (and 4 px around it) grabbed nothing (status.grab stayed inactive)`);
+    const tip = grabbedAt.at;
     await page.mouse.move(tip.x, tip.y + pull * geometry.sy, { steps: 8 });
     await inputApplied(page, "the grab");
-    await waitFor(page, "status.grab.active after a Shift-press on the tip", () => window.hmps.status.grab && window.hmps.status.grab.active);
+    await waitFor(page, "status.grab.active while held", () => window.hmps.status.grab && window.hmps.status.grab.active);
     // A DOM click: the mouse stays where it holds the grab.
     await setRunning(page, true, "dom");
     const pulled = await waitFor(page, `status.probe.uz below ${before} - 5 mm while held`,
         (limit) => window.hmps.status.probe.uz < limit && window.hmps.status, before - 0.005, 20000);
     figures.grab = `uz ${before.toExponential(2)} -> ${pulled.probe.uz.toExponential(2)} m at t = ${pulled.time.toFixed(2)} s`;
-    console.log(`${name}: (4) Shift-drag ${pull} px down from the tip pixel ${status.probe_pixel}: ${figures.grab}`);
+    console.log(`${name}: (4) Shift-drag ${pull} px down from the tip pixel ${status.probe_pixel} (press offset ${grabbedAt.offset}): ${figures.grab}`);
     check(pulled.time < 4.5, `the tip went down only at t = ${pulled.time} s, when free motion does too (half period 4.83 s)`);
     await page.mouse.up();
     await page.keyboard.up("Shift");
