@@ -82,7 +82,10 @@
         hmps.frameBytes += buffer.byteLength - header.headerBytes;
         // A frame that waits is dropped for the newer one; acknowledging the newer one frees
         // both at the server (an ack frees that frame and every older one).
-        waitingFrame = { header, jpeg: new Blob([buffer.slice(header.headerBytes)], { type: "image/jpeg" }) };
+        waitingFrame = {
+            header, connection: socket,
+            jpeg: new Blob([buffer.slice(header.headerBytes)], { type: "image/jpeg" }),
+        };
         if (!decoding) decodeNext();
     }
 
@@ -104,8 +107,9 @@
         } catch (error) {
             hmps.decodeErrors += 1;
         }
-        // Acknowledged even when the JPEG was bad: the server's window must not stay full.
-        send({ type: "ack", frame: header.frame });
+        // Acknowledged even when the JPEG was bad: the server's window must not stay full. Only
+        // on the connection that sent it (frame numbers mean nothing to a new one).
+        if (next.connection === socket) send({ type: "ack", frame: header.frame });
         decoding = false;
         if (waitingFrame) decodeNext();
     }
