@@ -213,23 +213,21 @@ async function setRunning(page, running, how) {
     await waitFor(page, `status.running == ${running}`, (r) => window.hmps.status && window.hmps.status.running === r, running);
 }
 
-// The value an edit of `key` has in summary.json: an entry {key, value} of its edit log (the
-// changes.jsonl objects), or a property named key.
+// The value the last edit of `key` has in summary.json: the last entry {key, value} of its edit
+// log (the changes.jsonl objects), or a property named key.
 function editedValue(json, key) {
-    if (Array.isArray(json)) {
-        for (const item of json) {
-            const found = editedValue(item, key);
-            if (found !== undefined) return found;
+    let found;
+    const visit = (node) => {
+        if (Array.isArray(node)) {
+            node.forEach(visit);
+        } else if (node && typeof node === "object") {
+            if (node.key === key && node.value !== undefined) found = Number(node.value);
+            else if (Object.prototype.hasOwnProperty.call(node, key)) found = Number(node[key]);
+            Object.values(node).forEach(visit);
         }
-    } else if (json && typeof json === "object") {
-        if (json.key === key && json.value !== undefined) return Number(json.value);
-        if (Object.prototype.hasOwnProperty.call(json, key)) return Number(json[key]);
-        for (const item of Object.values(json)) {
-            const found = editedValue(item, key);
-            if (found !== undefined) return found;
-        }
-    }
-    return undefined;
+    };
+    visit(json);
+    return found;
 }
 
 // --- the assertions ------------------------------------------------------------------------------
@@ -338,7 +336,8 @@ async function sliderEditsParameter(page, options, outDirectory, figures) {
     const summary = JSON.parse(fs.readFileSync(summaryPath, "utf8"));
     const saved = editedValue(summary, key);
     check(saved !== undefined, `summary.json does not list the edit of ${key}: ${JSON.stringify(summary).slice(0, 400)}`);
-    check(Math.abs(saved - after) <= 1e-6 * Math.max(1, Math.abs(after)),
+    // The log keeps the panel's text of the value, the status the number: equal to its digits.
+    check(Math.abs(saved - after) <= 0.005 * Math.max(1, Math.abs(after)),
         `summary.json lists ${key} = ${saved}, the page showed ${after}`);
     console.log(`${name}: (3) Save outputs: summary.json lists ${key} = ${saved}`);
 }
