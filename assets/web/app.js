@@ -196,8 +196,8 @@
         else scheduleFlush();
     }
 
-    // Presses, releases and keys go at once, after the move waiting before them (so the
-    // server sees the pointer where the press happened).
+    // Presses, releases and keys go at once, after the moves and wheel turns waiting before
+    // them (so the server sees the pointer where the press happened).
     function sendNow(event) {
         pending.push(event);
         flush();
@@ -241,7 +241,18 @@
         // Chromium and Firefox.
         const scale = event.deltaMode === 0 ? 1 / 100 : event.deltaMode === 1 ? 1 : 3;
         const { x, y } = framePoint(event);
-        sendNow({ e: "wheel", x, y, dy: event.deltaY * scale, m: modifiers(event) });
+        const wheel = { e: "wheel", x, y, dy: event.deltaY * scale, m: modifiers(event) };
+        // Wheel events come as fast as moves (a touchpad: one per animation frame or more);
+        // summed into the last waiting wheel they go with the next animation frame, so the
+        // messages stay well under the server's rate limit and no turn is lost.
+        const last = pending[pending.length - 1];
+        if (last && last.e === "wheel" && last.m === wheel.m) {
+            wheel.dy += last.dy;
+            pending[pending.length - 1] = wheel;
+        } else {
+            pending.push(wheel);
+        }
+        scheduleFlush();
     }, { passive: false });
 
     function sendKey(index, down, event) {

@@ -220,6 +220,17 @@ async function run(page) {
         `buttons and wheel: '${summary}', expected down1m1 up1m1 ... down2 up2 wheel`);
     const wheel = presses.find((e) => e.e === "wheel");
     check(Math.abs(wheel.dy - 1) < 1e-9, `a 100 px wheel is ${wheel.dy} lines, expected 1`);
+    const wheelMark = inputEvents().length;
+    await page.evaluate((p) => {
+        const canvas = document.getElementById("view");
+        for (const deltaY of [100, 50, -30]) {
+            canvas.dispatchEvent(new WheelEvent("wheel", { clientX: p.x, clientY: p.y, deltaY, deltaMode: 0, bubbles: true, cancelable: true }));
+        }
+    }, at(800, 450));
+    await until("the summed wheel", () => inputEvents().slice(wheelMark).some((e) => e.e === "wheel"));
+    const summed = inputEvents().slice(wheelMark).filter((e) => e.e === "wheel");
+    check(summed.length === 1 && Math.abs(summed[0].dy - 1.2) < 1e-9 && near(summed[0], 800, 450),
+        `three wheel events in one task: ${JSON.stringify(summed)}, expected one of dy 1.2 at (800, 450)`);
     const menuSuppressed = await page.$eval("#view", (canvas) => !canvas.dispatchEvent(new MouseEvent("contextmenu", { cancelable: true })));
     check(menuSuppressed, "the canvas lets the context menu open");
 
