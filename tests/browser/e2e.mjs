@@ -7,7 +7,8 @@
 //
 // The test starts `hmps serve SCENE --port 0 --test-hooks --size 640x360 --out TMP`, opens the
 // URL it prints and checks, waiting on status values and on the frames' echoed input_seq
-// (never on sleeps alone): (1) frames arrive; (2) a drag orbits the camera by 0.4 deg/px; (3) a
+// (never on sleeps alone): (1) frames arrive, and a second client that never acknowledges gets
+// max_in_flight frames and no more meanwhile; (2) a drag orbits the camera by 0.4 deg/px; (3) a
 // click on the ImGui damping slider changes damping.mass, and Save outputs writes a
 // summary.json with the edit; (4) a Shift-drag on the tip pulls the probe; (5) Record/Stop gives
 // an mp4 the page downloads and ffprobe reads; (6) requests without the token, with a foreign
@@ -232,7 +233,24 @@ function editedValue(json, key) {
 
 // --- the assertions ------------------------------------------------------------------------------
 
-async function framesArrive(page, options, figures) {
+// A second WebSocket client (a viewer) that counts the frames it gets and never acknowledges.
+async function connectStalledClient(server) {
+    const { default: WebSocket } = await import("ws");
+    const client = { frames: 0, hello: null };
+    client.socket = new WebSocket(`ws://127.0.0.1:${server.port}/ws?token=${server.token}`, "hmps.v1",
+        { origin: `http://127.0.0.1:${server.port}` });
+    client.socket.on("message", (data, binary) => {
+        if (binary) client.frames += 1;
+        else if (JSON.parse(data.toString()).type === "hello") client.hello = JSON.parse(data.toString());
+    });
+    await new Promise((resolve, reject) => {
+        client.socket.once("open", resolve);
+        client.socket.once("error", (error) => reject(new Failure(`a second WebSocket client could not connect: ${error.message}`)));
+    });
+    return client;
+}
+
+async function framesArrive(page, server, options, figures) {
     const start = await waitFor(page, "the hello, a status and a first drawn frame",
         () => window.hmps.hello && window.hmps.status && window.hmps.drawn >= 1 && window.hmps.hello, undefined, 60000);
     check(start.role === "controller", `the first client's role is '${start.role}', expected 'controller'`);
@@ -244,21 +262,28 @@ async function framesArrive(page, options, figures) {
     check((await pageState(page)).status.running === false, "hmps serve should start paused");
     figures.mark = await frameMark(page);
 
-    // (1) frames: the run going, frames counted over 3 s of wall time (a rate measurement).
+    // (1) frames: the run going, frames counted over 3 s of wall time (a rate measurement),
+    // while a second client that never acknowledges gets its max_in_flight frames and no more.
     await setRunning(page, true, "click");
+    const stalled = await connectStalledClient(server);
     const before = await pageState(page);
     const t0 = Date.now();
     await sleep(3000);
     const after = await pageState(page);
     const seconds = (Date.now() - t0) / 1000;
+    stalled.socket.terminate();
+    check(stalled.hello && stalled.hello.role === "viewer", `the second client's hello: ${JSON.stringify(stalled.hello)}, expected role viewer`);
+    check(stalled.frames === stalled.hello.max_in_flight,
+        `a client that never acknowledges got ${stalled.frames} frames in 3 s, expected max_in_flight = ${stalled.hello.max_in_flight}`);
     figures.fps = (after.drawn - before.drawn) / seconds;
     figures.kbPerFrame = after.frameBytes / Math.max(after.frames, 1) / 1024;
     figures.statusFps = after.status.fps;
+    figures.server = after.status;
     check(after.drawn >= 5, `only ${after.drawn} frames drawn`);
     check(figures.fps > 5, `${figures.fps.toFixed(1)} frames/s drawn while running, expected > 5`);
     check(after.decodeErrors === 0, `${after.decodeErrors} frames could not be decoded`);
     check(after.status.time > before.status.time, "simulated time did not advance while running");
-    console.log(`${name}: (1) frames: ${after.drawn} drawn, ${figures.fps.toFixed(1)} frames/s over ${seconds.toFixed(1)} s, ${figures.kbPerFrame.toFixed(1)} KiB/frame, no decode errors`);
+    console.log(`${name}: (1) frames: ${after.drawn} drawn, ${figures.fps.toFixed(1)} frames/s over ${seconds.toFixed(1)} s, ${figures.kbPerFrame.toFixed(1)} KiB/frame, no decode errors; a stalled second client got ${stalled.frames} frames`);
     figures.mark = await frameMark(page);
     await setRunning(page, false, "click");
 }
@@ -509,7 +534,7 @@ async function main() {
         console.error(`${name}: ${error.message}`);
         return 2;
     }
-    const puppeteer = await puppeteerOrSkip(name);
+    const puppeteer = await puppeteerOrSkip(name, ["puppeteer-core", "ws"]);
     check(fs.existsSync(options.hmps), `no hmps executable at ${options.hmps} (build it first)`);
 
     const work = fs.mkdtempSync(path.join(os.tmpdir(), "hmps-e2e-"));
@@ -536,7 +561,7 @@ async function main() {
         if (options.screenshotOnly) {
             await screenshotOnly(page, server, options);
         } else {
-            await framesArrive(page, options, figures);
+            await framesArrive(page, server, options, figures);
             await dragOrbitsCamera(page, options, figures);
             await sliderEditsParameter(page, options, outDirectory, figures);
             await grabPullsTip(page, options, figures);
@@ -569,6 +594,9 @@ async function main() {
         console.log(`${name}: figures: ${figures.fps.toFixed(1)} frames/s in the page at ${options.size} (server status fps ${figures.statusFps}), ` +
             `${figures.kbPerFrame.toFixed(1)} KiB/frame, input->frame latency median ${l.median.toFixed(1)} ms, p95 ${l.p95.toFixed(1)} ms over ${l.count} batches, ` +
             `movie ${figures.movie}, stop retries ${figures.stopRetries}`);
+        const s = figures.server, lat = s.input_latency_ms || {};
+        console.log(`${name}: figures at the server while running: draw ${s.draw_ms} ms, encode ${s.encode_ms} ms, ` +
+            `input->frame median ${lat.median} ms, p95 ${lat.p95} ms over ${lat.count} batches`);
     }
     if (passed && !options.keep) fs.rmSync(work, { recursive: true, force: true });
     else console.log(`${name}: files kept in ${work}`);
