@@ -128,8 +128,10 @@ if(BUILD_TESTING)
   add_test(NAME browser_e2e COMMAND ${HMPS_NODE_OR_SKIP} ${CMAKE_SOURCE_DIR}/tests/browser/e2e.mjs
                                     $<TARGET_FILE:hmps>)
   set_tests_properties(browser_page PROPERTIES SKIP_RETURN_CODE 77 LABELS browser TIMEOUT 60)
+  # Alone (RUN_SERIAL): the server, Chromium's software decoding and the simulation share the
+  # cores, and the test asserts a frame rate.
   set_tests_properties(browser_e2e PROPERTIES SKIP_RETURN_CODE 77 LABELS browser TIMEOUT 120
-                       ENVIRONMENT "OMP_WAIT_POLICY=passive")
+                       RUN_SERIAL TRUE ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endif()
 
 # Shell against 3-D solid on the seed's cantilever (issue 5): nice ./build/hmps_shell_vs_solid
