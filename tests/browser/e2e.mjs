@@ -535,13 +535,25 @@ async function main() {
         return 2;
     }
     const puppeteer = await puppeteerOrSkip(name, ["puppeteer-core", "ws"]);
-    check(fs.existsSync(options.hmps), `no hmps executable at ${options.hmps} (build it first)`);
+    if (!fs.existsSync(options.hmps)) {
+        console.error(`${name}: FAILED: no hmps executable at ${options.hmps} (build it first)`);
+        return 1;
+    }
 
     const work = fs.mkdtempSync(path.join(os.tmpdir(), "hmps-e2e-"));
     const outDirectory = path.join(work, "out");
     const downloadDirectory = path.join(work, "downloaded");
     fs.mkdirSync(downloadDirectory);
     const server = startServer(options, outDirectory);
+    // Ends the server and the test before ctest's TIMEOUT (120 s) would end only this
+    // process and leave the server running (the screenshot-only mode may run long scenes).
+    const watchdogSeconds = options.screenshotOnly ? 900 : 110;
+    const watchdog = setTimeout(() => {
+        console.error(`${name}: FAILED: not finished after ${watchdogSeconds} s`);
+        if (server.stderr) console.error(`${name}: the server's stderr:\n${server.stderr.slice(-4000)}`);
+        server.child.kill("SIGKILL");
+        process.exit(1);
+    }, watchdogSeconds * 1000);
     let browser = null;
     let passed = false;
     const pageErrors = [];
@@ -589,6 +601,7 @@ async function main() {
             await server.exited;
         }
     }
+    clearTimeout(watchdog);
     if (passed && !options.screenshotOnly) {
         const l = figures.latency;
         console.log(`${name}: figures: ${figures.fps.toFixed(1)} frames/s in the page at ${options.size} (server status fps ${figures.statusFps}), ` +
