@@ -82,7 +82,10 @@
         hmps.frameBytes += buffer.byteLength - header.headerBytes;
         // A frame that waits is dropped for the newer one; acknowledging the newer one frees
         // both at the server (an ack frees that frame and every older one).
-        waitingFrame = { header, jpeg: new Blob([buffer.slice(header.headerBytes)], { type: "image/jpeg" }) };
+        waitingFrame = {
+            header, connection: socket,
+            jpeg: new Blob([buffer.slice(header.headerBytes)], { type: "image/jpeg" }),
+        };
         if (!decoding) decodeNext();
     }
 
@@ -104,8 +107,9 @@
         } catch (error) {
             hmps.decodeErrors += 1;
         }
-        // Acknowledged even when the JPEG was bad: the server's window must not stay full.
-        send({ type: "ack", frame: header.frame });
+        // Acknowledged even when the JPEG was bad: the server's window must not stay full. Only
+        // on the connection that sent it (frame numbers mean nothing to a new one).
+        if (next.connection === socket) send({ type: "ack", frame: header.frame });
         decoding = false;
         if (waitingFrame) decodeNext();
     }
@@ -192,8 +196,8 @@
         else scheduleFlush();
     }
 
-    // Presses, releases and keys go at once, after the move waiting before them (so the
-    // server sees the pointer where the press happened).
+    // Presses, releases and keys go at once, after the moves and wheel turns waiting before
+    // them (so the server sees the pointer where the press happened).
     function sendNow(event) {
         pending.push(event);
         flush();
@@ -208,7 +212,11 @@
 
     canvas.addEventListener("pointerdown", (event) => {
         canvas.focus();
-        canvas.setPointerCapture(event.pointerId);
+        try {
+            canvas.setPointerCapture(event.pointerId);
+        } catch (error) {
+            // The pointer is already gone (released before this handler ran): nothing to capture.
+        }
         event.preventDefault();
         queueMove(event);
         pointerButton(event, true);
@@ -233,7 +241,18 @@
         // Chromium and Firefox.
         const scale = event.deltaMode === 0 ? 1 / 100 : event.deltaMode === 1 ? 1 : 3;
         const { x, y } = framePoint(event);
-        sendNow({ e: "wheel", x, y, dy: event.deltaY * scale, m: modifiers(event) });
+        const wheel = { e: "wheel", x, y, dy: event.deltaY * scale, m: modifiers(event) };
+        // Wheel events come as fast as moves (a touchpad: one per animation frame or more);
+        // summed into the last waiting wheel they go with the next animation frame, so the
+        // messages stay well under the server's rate limit and no turn is lost.
+        const last = pending[pending.length - 1];
+        if (last && last.e === "wheel" && last.m === wheel.m) {
+            wheel.dy += last.dy;
+            pending[pending.length - 1] = wheel;
+        } else {
+            pending.push(wheel);
+        }
+        scheduleFlush();
     }, { passive: false });
 
     function sendKey(index, down, event) {

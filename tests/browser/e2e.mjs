@@ -7,7 +7,8 @@
 //
 // The test starts `hmps serve SCENE --port 0 --test-hooks --size 640x360 --out TMP`, opens the
 // URL it prints and checks, waiting on status values and on the frames' echoed input_seq
-// (never on sleeps alone): (1) frames arrive; (2) a drag orbits the camera by 0.4 deg/px; (3) a
+// (never on sleeps alone): (1) frames arrive, and a second client that never acknowledges gets
+// max_in_flight frames and no more meanwhile; (2) a drag orbits the camera by 0.4 deg/px; (3) a
 // click on the ImGui damping slider changes damping.mass, and Save outputs writes a
 // summary.json with the edit; (4) a Shift-drag on the tip pulls the probe; (5) Record/Stop gives
 // an mp4 the page downloads and ffprobe reads; (6) requests without the token, with a foreign
@@ -25,23 +26,9 @@ import http from "node:http";
 import os from "node:os";
 import path from "node:path";
 import readline from "node:readline";
-import { fileURLToPath } from "node:url";
+import { Failure, check, chromiumArguments, chromiumPath, puppeteerOrSkip, repository, sleep, waitFor } from "./support.mjs";
 
-const SKIP = 77;
-const here = path.dirname(fileURLToPath(import.meta.url));
-const repository = path.resolve(here, "..", "..");
-const chromiumPath = process.env.HMPS_CHROMIUM || "/usr/lib/chromium/chromium";
 const name = "browser_e2e";
-
-function skip(reason) {
-    console.log(`${name}: SKIPPED: ${reason}`);
-    process.exit(SKIP);
-}
-
-class Failure extends Error {}
-function check(condition, message) {
-    if (!condition) throw new Failure(message);
-}
 
 function parseArguments(argv) {
     const options = {
@@ -75,7 +62,6 @@ function parseArguments(argv) {
     return options;
 }
 
-const sleep = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
 
 function percentile(values, fraction) {
     if (values.length === 0) return NaN;
@@ -145,7 +131,8 @@ async function readUrl(server) {
 // GET path with headers; resolves {status, headers} for an answer or a 101 upgrade.
 function get(port, requestPath, headers = {}) {
     return new Promise((resolve, reject) => {
-        const request = http.request({ host: "127.0.0.1", port, path: requestPath, method: "GET", headers });
+        // A connection of its own for each request (agent: false): a refused upgrade may close it.
+        const request = http.request({ host: "127.0.0.1", port, path: requestPath, method: "GET", headers, agent: false });
         request.setTimeout(10000, () => request.destroy(new Error(`GET ${requestPath}: no answer within 10 s`)));
         request.on("upgrade", (response, socket) => {
             socket.destroy();
@@ -155,7 +142,7 @@ function get(port, requestPath, headers = {}) {
             response.resume();
             response.on("end", () => resolve({ status: response.statusCode, headers: response.headers }));
         });
-        request.on("error", reject);
+        request.on("error", (error) => reject(new Failure(`GET ${requestPath}: ${error.message}`)));
         request.end();
     });
 }
@@ -172,24 +159,6 @@ function upgradeHeaders(origin, host) {
 }
 
 // --- the page ----------------------------------------------------------------------------------
-
-// Waits until predicate(arg) is truthy in the page and returns its value; a timeout names what
-// was awaited and shows the page's state.
-async function waitFor(page, what, predicate, arg, timeout = 15000) {
-    try {
-        const handle = await page.waitForFunction(predicate, { timeout, polling: 50 }, arg);
-        return await handle.jsonValue();
-    } catch (error) {
-        let state = "(page unreadable)";
-        try {
-            state = await page.evaluate(() => JSON.stringify({
-                connection: window.hmps.connection, drawn: window.hmps.drawn,
-                lastHeader: window.hmps.lastHeader, errors: window.hmps.errors, status: window.hmps.status,
-            }));
-        } catch (ignored) { /* the page itself is gone: the message says so */ }
-        throw new Failure(`timed out after ${timeout / 1000} s waiting for ${what}: ${error.message.split("\n")[0]}; page: ${state.slice(0, 2000)}`);
-    }
-}
 
 const pageState = (page) => page.evaluate(() => ({
     status: window.hmps.status, hello: window.hmps.hello, drawn: window.hmps.drawn,
@@ -245,28 +214,43 @@ async function setRunning(page, running, how) {
     await waitFor(page, `status.running == ${running}`, (r) => window.hmps.status && window.hmps.status.running === r, running);
 }
 
-// The value an edit of `key` has in summary.json: an entry {key, value} of its edit log (the
-// changes.jsonl objects), or a property named key.
+// The value the last edit of `key` has in summary.json: the last entry {key, value} of its edit
+// log (the changes.jsonl objects), or a property named key.
 function editedValue(json, key) {
-    if (Array.isArray(json)) {
-        for (const item of json) {
-            const found = editedValue(item, key);
-            if (found !== undefined) return found;
+    let found;
+    const visit = (node) => {
+        if (Array.isArray(node)) {
+            node.forEach(visit);
+        } else if (node && typeof node === "object") {
+            if (node.key === key && node.value !== undefined) found = Number(node.value);
+            else if (Object.prototype.hasOwnProperty.call(node, key)) found = Number(node[key]);
+            Object.values(node).forEach(visit);
         }
-    } else if (json && typeof json === "object") {
-        if (json.key === key && json.value !== undefined) return Number(json.value);
-        if (Object.prototype.hasOwnProperty.call(json, key)) return Number(json[key]);
-        for (const item of Object.values(json)) {
-            const found = editedValue(item, key);
-            if (found !== undefined) return found;
-        }
-    }
-    return undefined;
+    };
+    visit(json);
+    return found;
 }
 
 // --- the assertions ------------------------------------------------------------------------------
 
-async function framesArrive(page, options, figures) {
+// A second WebSocket client (a viewer) that counts the frames it gets and never acknowledges.
+async function connectStalledClient(server) {
+    const { default: WebSocket } = await import("ws");
+    const client = { frames: 0, hello: null };
+    client.socket = new WebSocket(`ws://127.0.0.1:${server.port}/ws?token=${server.token}`, "hmps.v1",
+        { origin: `http://127.0.0.1:${server.port}` });
+    client.socket.on("message", (data, binary) => {
+        if (binary) client.frames += 1;
+        else if (JSON.parse(data.toString()).type === "hello") client.hello = JSON.parse(data.toString());
+    });
+    await new Promise((resolve, reject) => {
+        client.socket.once("open", resolve);
+        client.socket.once("error", (error) => reject(new Failure(`a second WebSocket client could not connect: ${error.message}`)));
+    });
+    return client;
+}
+
+async function framesArrive(page, server, options, figures) {
     const start = await waitFor(page, "the hello, a status and a first drawn frame",
         () => window.hmps.hello && window.hmps.status && window.hmps.drawn >= 1 && window.hmps.hello, undefined, 60000);
     check(start.role === "controller", `the first client's role is '${start.role}', expected 'controller'`);
@@ -278,21 +262,28 @@ async function framesArrive(page, options, figures) {
     check((await pageState(page)).status.running === false, "hmps serve should start paused");
     figures.mark = await frameMark(page);
 
-    // (1) frames: the run going, frames counted over 3 s of wall time (a rate measurement).
+    // (1) frames: the run going, frames counted over 3 s of wall time (a rate measurement),
+    // while a second client that never acknowledges gets its max_in_flight frames and no more.
     await setRunning(page, true, "click");
+    const stalled = await connectStalledClient(server);
     const before = await pageState(page);
     const t0 = Date.now();
     await sleep(3000);
     const after = await pageState(page);
     const seconds = (Date.now() - t0) / 1000;
+    stalled.socket.terminate();
+    check(stalled.hello && stalled.hello.role === "viewer", `the second client's hello: ${JSON.stringify(stalled.hello)}, expected role viewer`);
+    check(stalled.frames === stalled.hello.max_in_flight,
+        `a client that never acknowledges got ${stalled.frames} frames in 3 s, expected max_in_flight = ${stalled.hello.max_in_flight}`);
     figures.fps = (after.drawn - before.drawn) / seconds;
     figures.kbPerFrame = after.frameBytes / Math.max(after.frames, 1) / 1024;
     figures.statusFps = after.status.fps;
+    figures.server = after.status;
     check(after.drawn >= 5, `only ${after.drawn} frames drawn`);
     check(figures.fps > 5, `${figures.fps.toFixed(1)} frames/s drawn while running, expected > 5`);
     check(after.decodeErrors === 0, `${after.decodeErrors} frames could not be decoded`);
     check(after.status.time > before.status.time, "simulated time did not advance while running");
-    console.log(`${name}: (1) frames: ${after.drawn} drawn, ${figures.fps.toFixed(1)} frames/s over ${seconds.toFixed(1)} s, ${figures.kbPerFrame.toFixed(1)} KiB/frame, no decode errors`);
+    console.log(`${name}: (1) frames: ${after.drawn} drawn, ${figures.fps.toFixed(1)} frames/s over ${seconds.toFixed(1)} s, ${figures.kbPerFrame.toFixed(1)} KiB/frame, no decode errors; a stalled second client got ${stalled.frames} frames`);
     figures.mark = await frameMark(page);
     await setRunning(page, false, "click");
 }
@@ -370,7 +361,8 @@ async function sliderEditsParameter(page, options, outDirectory, figures) {
     const summary = JSON.parse(fs.readFileSync(summaryPath, "utf8"));
     const saved = editedValue(summary, key);
     check(saved !== undefined, `summary.json does not list the edit of ${key}: ${JSON.stringify(summary).slice(0, 400)}`);
-    check(Math.abs(saved - after) <= 1e-6 * Math.max(1, Math.abs(after)),
+    // The log keeps the panel's text of the value, the status the number: equal to its digits.
+    check(Math.abs(saved - after) <= 0.005 * Math.max(1, Math.abs(after)),
         `summary.json lists ${key} = ${saved}, the page showed ${after}`);
     console.log(`${name}: (3) Save outputs: summary.json lists ${key} = ${saved}`);
 }
@@ -387,21 +379,36 @@ async function grabPullsTip(page, options, figures) {
     check(status.probe && typeof status.probe.uz === "number", `status has no probe.uz: ${JSON.stringify(status.probe)}`);
     const before = status.probe.uz;
     const geometry = await canvasGeometry(page);
-    const tip = onPage(geometry, status.probe_pixel[0], status.probe_pixel[1]);
-    const pull = Math.min(80, options.height - 1 - status.probe_pixel[1]);
+    const pull = Math.min(80, options.height - 1 - status.probe_pixel[1] - 4);
     check(pull >= 40, `the probe pixel ${status.probe_pixel} is too near the bottom edge to drag 40 px down`);
+    // The tip is on the plate's free edge, so the ray through its pixel may just miss the
+    // surface: then the press grabs nothing and the next try goes 4 px to a side.
     await page.keyboard.down("Shift");
-    await page.mouse.move(tip.x, tip.y);
-    await page.mouse.down();
+    let grabbedAt = null;
+    for (const [ox, oy] of [[0, 0], [-4, 0], [4, 0], [0, -4], [0, 4], [-4, -4], [4, -4], [-4, 4], [4, 4]]) {
+        const at = onPage(geometry, status.probe_pixel[0] + ox, status.probe_pixel[1] + oy);
+        await page.mouse.move(at.x, at.y);
+        await page.mouse.down();
+        const pressed = await inputApplied(page, "the Shift-press on the tip");
+        const after = await statusFor(page, pressed.frame, "the Shift-press on the tip");
+        if (after.grab && after.grab.active) {
+            grabbedAt = { at, offset: [ox, oy] };
+            break;
+        }
+        await page.mouse.up();
+        await inputApplied(page, "the release of a press that grabbed nothing");
+    }
+    check(grabbedAt, `a Shift-press on the tip's pixel ${status.probe_pixel} (and 4 px around it) grabbed nothing (status.grab stayed inactive)`);
+    const tip = grabbedAt.at;
     await page.mouse.move(tip.x, tip.y + pull * geometry.sy, { steps: 8 });
     await inputApplied(page, "the grab");
-    await waitFor(page, "status.grab.active after a Shift-press on the tip", () => window.hmps.status.grab && window.hmps.status.grab.active);
+    await waitFor(page, "status.grab.active while held", () => window.hmps.status.grab && window.hmps.status.grab.active);
     // A DOM click: the mouse stays where it holds the grab.
     await setRunning(page, true, "dom");
     const pulled = await waitFor(page, `status.probe.uz below ${before} - 5 mm while held`,
         (limit) => window.hmps.status.probe.uz < limit && window.hmps.status, before - 0.005, 20000);
     figures.grab = `uz ${before.toExponential(2)} -> ${pulled.probe.uz.toExponential(2)} m at t = ${pulled.time.toFixed(2)} s`;
-    console.log(`${name}: (4) Shift-drag ${pull} px down from the tip pixel ${status.probe_pixel}: ${figures.grab}`);
+    console.log(`${name}: (4) Shift-drag ${pull} px down from the tip pixel ${status.probe_pixel} (press offset ${grabbedAt.offset}): ${figures.grab}`);
     check(pulled.time < 4.5, `the tip went down only at t = ${pulled.time} s, when free motion does too (half period 4.83 s)`);
     await page.mouse.up();
     await page.keyboard.up("Shift");
@@ -527,22 +534,26 @@ async function main() {
         console.error(`${name}: ${error.message}`);
         return 2;
     }
-    try {
-        fs.accessSync(chromiumPath, fs.constants.X_OK);
-    } catch (error) {
-        skip(`no Chromium at ${chromiumPath} (scripts/setup --browser installs Debian's chromium)`);
+    const puppeteer = await puppeteerOrSkip(name, ["puppeteer-core", "ws"]);
+    if (!fs.existsSync(options.hmps)) {
+        console.error(`${name}: FAILED: no hmps executable at ${options.hmps} (build it first)`);
+        return 1;
     }
-    if (!fs.existsSync(path.join(here, "node_modules", "puppeteer-core", "package.json"))) {
-        skip(`no ${path.join(here, "node_modules", "puppeteer-core")} (scripts/setup --browser runs npm ci there)`);
-    }
-    const { default: puppeteer } = await import("puppeteer-core");
-    check(fs.existsSync(options.hmps), `no hmps executable at ${options.hmps} (build it first)`);
 
     const work = fs.mkdtempSync(path.join(os.tmpdir(), "hmps-e2e-"));
     const outDirectory = path.join(work, "out");
     const downloadDirectory = path.join(work, "downloaded");
     fs.mkdirSync(downloadDirectory);
     const server = startServer(options, outDirectory);
+    // Ends the server and the test before ctest's TIMEOUT (120 s) would end only this
+    // process and leave the server running (the screenshot-only mode may run long scenes).
+    const watchdogSeconds = options.screenshotOnly ? 900 : 110;
+    const watchdog = setTimeout(() => {
+        console.error(`${name}: FAILED: not finished after ${watchdogSeconds} s`);
+        if (server.stderr) console.error(`${name}: the server's stderr:\n${server.stderr.slice(-4000)}`);
+        server.child.kill("SIGKILL");
+        process.exit(1);
+    }, watchdogSeconds * 1000);
     let browser = null;
     let passed = false;
     const pageErrors = [];
@@ -550,8 +561,7 @@ async function main() {
     try {
         await readUrl(server);
         browser = await puppeteer.launch({
-            executablePath: chromiumPath, headless: true,
-            args: ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"],
+            executablePath: chromiumPath, headless: true, args: chromiumArguments,
         });
         const page = await browser.newPage();
         page.on("pageerror", (error) => pageErrors.push(error.message));
@@ -563,7 +573,7 @@ async function main() {
         if (options.screenshotOnly) {
             await screenshotOnly(page, server, options);
         } else {
-            await framesArrive(page, options, figures);
+            await framesArrive(page, server, options, figures);
             await dragOrbitsCamera(page, options, figures);
             await sliderEditsParameter(page, options, outDirectory, figures);
             await grabPullsTip(page, options, figures);
@@ -591,11 +601,15 @@ async function main() {
             await server.exited;
         }
     }
+    clearTimeout(watchdog);
     if (passed && !options.screenshotOnly) {
         const l = figures.latency;
         console.log(`${name}: figures: ${figures.fps.toFixed(1)} frames/s in the page at ${options.size} (server status fps ${figures.statusFps}), ` +
             `${figures.kbPerFrame.toFixed(1)} KiB/frame, input->frame latency median ${l.median.toFixed(1)} ms, p95 ${l.p95.toFixed(1)} ms over ${l.count} batches, ` +
             `movie ${figures.movie}, stop retries ${figures.stopRetries}`);
+        const s = figures.server, lat = s.input_latency_ms || {};
+        console.log(`${name}: figures at the server while running: draw ${s.draw_ms} ms, encode ${s.encode_ms} ms, ` +
+            `input->frame median ${lat.median} ms, p95 ${lat.p95} ms over ${lat.count} batches`);
     }
     if (passed && !options.keep) fs.rmSync(work, { recursive: true, force: true });
     else console.log(`${name}: files kept in ${work}`);
