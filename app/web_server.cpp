@@ -243,7 +243,9 @@ struct WebServer::Impl::WebSocketSession : std::enable_shared_from_this<WebSocke
         } else if (const auto* view = std::get_if<ViewPreferences>(&message)) {
             flow.set_in_flight_limit(view->in_flight);
             pump();
+            const bool room = flow.can_take_frame();
             server.update_ready();
+            if (room && server.handler.ready) server.handler.ready();
         } else if (const auto* command = std::get_if<Command>(&message);
                    command && command->name == "take_control") {
             if (!controller) server.make_controller(id);

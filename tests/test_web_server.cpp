@@ -302,10 +302,13 @@ TEST_CASE("downloads: only names from the server's list, with the token, as atta
     std::filesystem::remove_all(folder);
 }
 
-TEST_CASE("requests over the header limit are refused", "[serve][web_server]") {
+TEST_CASE("requests over the header or body limit are refused", "[serve][web_server]") {
     TestServer test;
     const auto response = test.get("/", {{"X-Padding", std::string(9 * 1024, 'x')}});
     CHECK(response.status == 431);
+    check_security_headers(response);
+    // A body over 8 KiB is refused from its announced length, before any of it is read.
+    CHECK(test.get("/", {{"Content-Length", "9000"}}).status == 413);
 }
 
 TEST_CASE("a stalled client gets exactly in_flight frames while another goes on",
