@@ -16,20 +16,29 @@ namespace {
 
 using render::WindowRect;
 
-// A double in the window's ImGui storage (which holds ints, floats and pointers), as two ints:
-// a value being dragged or typed is held there between frames, since PanelState keeps showing
-// the applied value until the edit is done.
-void store_double(ImGuiStorage& storage, ImGuiID id, double value) {
-    const auto bits = std::bit_cast<std::uint64_t>(value);
-    storage.SetInt(id, static_cast<int>(static_cast<std::uint32_t>(bits)));
-    storage.SetInt(id + 1, static_cast<int>(static_cast<std::uint32_t>(bits >> 32)));
-}
-
-double load_double(const ImGuiStorage& storage, ImGuiID id) {
-    const auto low = static_cast<std::uint32_t>(storage.GetInt(id));
-    const auto high = static_cast<std::uint32_t>(storage.GetInt(id + 1));
-    return std::bit_cast<double>(static_cast<std::uint64_t>(high) << 32 | low);
-}
+// A double in the window's ImGui storage (which holds ints, floats and pointers), as two ints
+// under the IDs of "<name> low" and "<name> high": a value being dragged or typed is held there
+// between frames, since PanelState keeps showing the applied value until the edit is done.
+struct StoredDouble {
+    ImGuiID low, high;
+    explicit StoredDouble(const char* name) {
+        char label[64];
+        std::snprintf(label, sizeof label, "%s low", name);
+        low = ImGui::GetID(label);
+        std::snprintf(label, sizeof label, "%s high", name);
+        high = ImGui::GetID(label);
+    }
+    void store(ImGuiStorage& storage, double value) const {
+        const auto bits = std::bit_cast<std::uint64_t>(value);
+        storage.SetInt(low, static_cast<int>(static_cast<std::uint32_t>(bits)));
+        storage.SetInt(high, static_cast<int>(static_cast<std::uint32_t>(bits >> 32)));
+    }
+    double load(const ImGuiStorage& storage) const {
+        const auto lo = static_cast<std::uint32_t>(storage.GetInt(low));
+        const auto hi = static_cast<std::uint32_t>(storage.GetInt(high));
+        return std::bit_cast<double>(static_cast<std::uint64_t>(hi) << 32 | lo);
+    }
+};
 
 std::string formatted(const char* format, double value) {
     char text[128];
@@ -92,8 +101,9 @@ bool Panel::number(const char* id, const char* label, const char* name, double m
                    bool logarithmic, double& value) {
     ImGui::PushID(id);
     ImGuiStorage& storage = *ImGui::GetStateStorage();
-    const ImGuiID editing = ImGui::GetID("editing"), held = ImGui::GetID("held");
-    double shown = storage.GetBool(editing) ? load_double(storage, held) : value;
+    const ImGuiID editing = ImGui::GetID("editing");
+    const StoredDouble held("held");
+    double shown = storage.GetBool(editing) ? held.load(storage) : value;
     const float frame_width = ImGui::CalcItemWidth();
     char slider_label[96];
     std::snprintf(slider_label, sizeof slider_label, "%s##slider", label);
@@ -103,7 +113,7 @@ bool Panel::number(const char* id, const char* label, const char* name, double m
     const bool done = ImGui::IsItemDeactivatedAfterEdit();
     const bool active = ImGui::IsItemActive();
     storage.SetBool(editing, active);
-    if (active) store_double(storage, held, shown);
+    if (active) held.store(storage, shown);
     ImGui::PopID();
     if (done) value = shown;
     return done;
@@ -199,10 +209,10 @@ void Panel::parameters_section() {
 // user confirms "Apply and reset" (one at a time: a newer edit replaces it).
 void Panel::parameter(int index, const PanelParameter& p) {
     ImGuiStorage& storage = *ImGui::GetStateStorage();
-    const ImGuiID pending = ImGui::GetID("pending restart"),
-                  pending_value = ImGui::GetID("pending");
+    const ImGuiID pending = ImGui::GetID("pending restart");
+    const StoredDouble pending_value("pending value");
     const bool is_pending = storage.GetInt(pending) == index + 1;
-    double value = is_pending ? load_double(storage, pending_value) : p.value;
+    double value = is_pending ? pending_value.load(storage) : p.value;
     char label[96];
     if (p.unit.empty() || p.unit == "-")
         std::snprintf(label, sizeof label, "%s", p.label.c_str());
@@ -214,13 +224,13 @@ void Panel::parameter(int index, const PanelParameter& p) {
             act(PanelAction::Kind::set, p.key, formatted(p.value_format.c_str(), value));
         } else {
             storage.SetInt(pending, index + 1);
-            store_double(storage, pending_value, value);
+            pending_value.store(storage, value);
         }
     }
     if (storage.GetInt(pending) != index + 1) return;
     if (button("Apply and reset", "apply_reset")) {
         act(PanelAction::Kind::set, p.key,
-            formatted(p.value_format.c_str(), load_double(storage, pending_value)));
+            formatted(p.value_format.c_str(), pending_value.load(storage)));
         storage.SetInt(pending, 0);
     }
     ImGui::SameLine();
