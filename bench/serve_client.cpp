@@ -1,13 +1,18 @@
-// hmps_serve_client URL [--seconds S] [--input-rate HZ] [--drag]
+// hmps_serve_client URL [--seconds S] [--input-rate HZ] [--drag] [--resume]
 //
 // Streams from a running `hmps serve` as a browser would: the token from the printed URL is
 // swapped for the cookie (303), the WebSocket opens with the page's Origin and the hmps.v1
 // subprotocol, every frame is acknowledged at once, and an input batch (one mouse move, with its
 // sequence number) goes out every 1/HZ seconds. Prints one line: frames/s, bytes per frame, and
 // the client-side input-to-frame latency, from sending batch k to receiving the first frame whose
-// header says input_seq >= k (median and 95th percentile). bench/serve runs it.
+// header says input_seq >= k (median and 95th percentile), and the server's own figures from
+// its last status: the latency from a batch's arrival to its frame being sent, the draw and
+// JPEG milliseconds of a frame and the run's achieved speed. --resume starts the run first.
+// The line is key=value pairs; bench/serve runs it and tabulates them.
 #include "app/serve_protocol.hpp"
 #include "tests/websocket_client.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -29,11 +34,13 @@ struct Options {
     double seconds = 10;
     double input_rate = 30; // batches a second (the page sends at most one per animation frame)
     bool drag = false;      // hold the left button: the moves orbit the camera
+    bool resume = false;    // start the run (it starts paused)
 };
 
 [[noreturn]] void usage_error(const std::string& message) {
     std::fprintf(stderr, "hmps_serve_client: %s\n", message.c_str());
-    std::fprintf(stderr, "usage: hmps_serve_client URL [--seconds S] [--input-rate HZ] [--drag]\n");
+    std::fprintf(stderr, "usage: hmps_serve_client URL [--seconds S] [--input-rate HZ] "
+                         "[--drag] [--resume]\n");
     std::exit(2);
 }
 
@@ -59,6 +66,8 @@ Options parse_options(int argc, char** argv) {
             options.input_rate = positive_number("--input-rate", value());
         else if (argument == "--drag")
             options.drag = true;
+        else if (argument == "--resume")
+            options.resume = true;
         else if (argument.rfind("--", 0) == 0)
             usage_error(argument + ": unknown flag");
         else if (options.url.empty())
@@ -121,6 +130,8 @@ int main(int argc, char** argv) {
         if (status != 101)
             throw std::runtime_error("WebSocket upgrade: HTTP " + std::to_string(status));
 
+        if (options.resume) client.send_text(R"({"type":"command","name":"resume"})");
+        nlohmann::json last_status; // the server's last status
         int width = 0, height = 0;
         const auto input_interval = std::chrono::duration_cast<Clock::duration>(
             std::chrono::duration<double>(1.0 / options.input_rate));
@@ -161,7 +172,11 @@ int main(int argc, char** argv) {
                 if (client.closed()) throw std::runtime_error("the server closed the connection");
                 continue;
             }
-            if (!message->binary) continue; // hello, status, outputs
+            if (!message->binary) { // hello, status, outputs
+                nlohmann::json text = nlohmann::json::parse(message->data, nullptr, false);
+                if (text.is_object() && text.value("type", "") == "status") last_status = text;
+                continue;
+            }
             const auto header = serve::decode_frame_header(message->data);
             if (!header) throw std::runtime_error("a binary message that is not a frame");
             const auto received = Clock::now();
@@ -184,11 +199,24 @@ int main(int argc, char** argv) {
             client.send_text(serve::input_message(release));
         }
         const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-        std::printf("serve_client: %.1f frames/s (%lld frames in %.1f s, %dx%d), %.0f bytes/frame, "
-                    "input->frame latency median %.1f ms p95 %.1f ms (%zu of %u batches)\n",
+        const auto figure = [&](const nlohmann::json& value) {
+            return value.is_number() ? value.get<double>() : NAN;
+        };
+        const nlohmann::json none;
+        const nlohmann::json& server_latency =
+            last_status.contains("input_latency_ms") ? last_status["input_latency_ms"] : none;
+        std::printf("frames_per_s=%.1f frames=%lld seconds=%.1f size=%dx%d kb_per_frame=%.1f "
+                    "client_latency_median_ms=%.1f client_latency_p95_ms=%.1f batches=%zu/%u "
+                    "server_latency_median_ms=%.1f server_latency_p95_ms=%.1f draw_ms=%.1f "
+                    "encode_ms=%.2f achieved_speed=%.3g\n",
                     frames / elapsed, frames, elapsed, width, height,
-                    frames ? double(frame_bytes) / frames : 0.0, percentile(latencies, 0.5),
-                    percentile(latencies, 0.95), latencies.size(), next_seq - 1);
+                    frames ? double(frame_bytes) / frames / 1e3 : 0.0, percentile(latencies, 0.5),
+                    percentile(latencies, 0.95), latencies.size(), next_seq - 1,
+                    figure(server_latency.is_object() ? server_latency.value("median", none) : none),
+                    figure(server_latency.is_object() ? server_latency.value("p95", none) : none),
+                    figure(last_status.value("draw_ms", none)),
+                    figure(last_status.value("encode_ms", none)),
+                    figure(last_status.value("achieved_speed", none)));
         client.close();
         return frames > 0 ? 0 : 1;
     } catch (const std::exception& error) {

@@ -1,5 +1,6 @@
 #include "picking.hpp"
 
+#include "offscreen_context.hpp"
 #include "solid_surface.hpp"
 
 #include <algorithm>
