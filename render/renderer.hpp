@@ -5,6 +5,7 @@
 
 #include "image.hpp"
 #include "offscreen_context.hpp"
+#include "drawn_view.hpp"
 #include "view_transform.hpp"
 
 #include "engine/diagnostics.hpp"
@@ -93,10 +94,6 @@ struct FrameInfo {
     std::vector<float> energy_error_history; // relative energy error at the same times
 };
 
-// A pixel rectangle of the frame: x right from the left edge, y down from the top row.
-struct WindowRect {
-    float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-};
 
 // What an interactive frame (hmps serve) adds to a drawing: input for ImGui, the controls
 // window(s), and optionally a second image without the controls (the movie's frame).
@@ -113,15 +110,6 @@ struct InteractiveFrame {
     Image* without_controls = nullptr;
 };
 
-// How the last frame was drawn, for picking (render/picking.hpp) and input routing.
-struct DrawnView {
-    ViewTransform transform;
-    FrameBand band;
-    double displacement_scale = 1;
-    int width = 0, height = 0;
-    // The ImGui windows that take input (active, shown, not NoInputs), in pixels.
-    std::vector<WindowRect> input_windows;
-};
 
 class Renderer {
   public:
