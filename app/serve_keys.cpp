@@ -25,20 +25,39 @@ struct Slider {
     bool logarithmic;
 };
 
-// Spans around typical values; the scene's own value widens them (see panel_parameters).
-constexpr Slider sliders[] = {
-    {"material.young", "Young's modulus E", 1.0e3, 1.0e12, true},
-    {"material.poisson", "Poisson's ratio", 0.0, 0.49, false},
-    {"material.density", "density", 1.0, 2.0e4, true},
-    {"shell.thickness", "thickness h", 1.0e-4, 10.0, true},
+// Damping first: at 640x360 the panel shows only its first few sliders without scrolling.
+constexpr Slider damping_sliders[] = {
     {"damping.mass", "mass damping", 0.0, 20.0, false},
     {"damping.strain_rate", "strain-rate damping", 0.0, 0.1, false},
+};
+constexpr Slider material_sliders[] = {
+    {"material.young", "Young's modulus E", 1.0e3, 1.0e12, true},
+    {"material.poisson", "Poisson's ratio nu", 0.0, 0.49, false},
+    {"material.density", "density rho", 1.0, 2.0e4, true},
+    {"shell.thickness", "thickness h", 1.0e-4, 10.0, true},
 };
 
 double number_value(const std::string& text) {
     char* end = nullptr;
     const double value = std::strtod(text.c_str(), &end);
     return end != text.c_str() ? value : 0.0;
+}
+
+// Spans around typical values; the scene's own value widens them.
+ParameterInfo slider_info(const Session& session, const Slider& slider) {
+    const KeySpec& spec = key_spec(scene_key_table(), slider.key);
+    ParameterInfo info;
+    info.key = slider.key;
+    info.label = slider.label;
+    info.unit = std::string(spec.unit);
+    info.value = number_value(session.get(slider.key));
+    info.min = std::min(slider.min, info.value);
+    info.max = std::max(slider.max, info.value);
+    info.logarithmic = slider.logarithmic;
+    info.effect = std::string(slider.key) == "shell.thickness"
+                      ? "restart"
+                      : std::string(effect_name(session.effect_of(slider.key)));
+    return info;
 }
 
 } // namespace
@@ -64,20 +83,8 @@ std::string refusal(const Session& session, const std::string& key) {
 std::vector<ParameterInfo> panel_parameters(const Session& session) {
     std::vector<ParameterInfo> parameters;
     if (session.solid()) return parameters;
-    for (const Slider& slider : sliders) {
-        const KeySpec& spec = key_spec(scene_key_table(), slider.key);
-        ParameterInfo info;
-        info.key = slider.key;
-        info.label = slider.label;
-        info.unit = std::string(spec.unit);
-        info.value = number_value(session.get(slider.key));
-        info.min = std::min(slider.min, info.value);
-        info.max = std::max(slider.max, info.value);
-        info.effect = std::string(effect_name(session.effect_of(slider.key)));
-        info.logarithmic = slider.logarithmic;
-        if (std::string(slider.key) == "shell.thickness") info.effect = "restart";
-        parameters.push_back(info);
-    }
+    for (const Slider& slider : damping_sliders)
+        parameters.push_back(slider_info(session, slider));
     // Gravity as a magnitude g along -z of the scene's first gravity load (x and y kept).
     const auto& loads = session.scene().loads;
     const auto gravity = std::find_if(loads.begin(), loads.end(), [](const LoadEntry& load) {
@@ -96,6 +103,8 @@ std::vector<ParameterInfo> panel_parameters(const Session& session) {
                             format_number(gravity->vector[1], "%.17g") + ", -%.6g]";
         parameters.push_back(info);
     }
+    for (const Slider& slider : material_sliders)
+        parameters.push_back(slider_info(session, slider));
     return parameters;
 }
 
