@@ -143,6 +143,9 @@ MovieEncoder::MovieEncoder(fs::path target, int width, int height, double fps)
     posix_spawn_file_actions_adddup2(&actions, ends[0], STDIN_FILENO);
     posix_spawn_file_actions_adddup2(&actions, log_, STDOUT_FILENO);
     posix_spawn_file_actions_adddup2(&actions, log_, STDERR_FILENO);
+    // Nothing else: a descriptor without close-on-exec (a server's socket, a caller's pipe)
+    // held open by ffmpeg would keep a connection or a pipe alive until ffmpeg exits.
+    posix_spawn_file_actions_addclosefrom_np(&actions, STDERR_FILENO + 1);
     // ffmpeg in a process group of its own: a terminal's Ctrl-C goes to hmps's group only, so
     // ffmpeg is not killed mid-file but closed by hmps after the last frame (interrupt.hpp).
     // The signals hmps ignores (SIGPIPE) or handles get their default action in ffmpeg.

@@ -251,6 +251,13 @@ void Run::change(const std::function<void(Model&, State&, RunSettings&)>& edit) 
     record_.set_settings(settings, state_.step, state_.time);
 }
 
+EnergyTerms Run::terms(const Energies& e) const {
+    EnergyTerms terms{e.total(), e.balance(), e.external_work, e.dissipated};
+    if (spring_)
+        terms.held = pointer_spring_energy(model_, state_, *spring_, record_.settings().dt);
+    return terms;
+}
+
 void Run::set_pointer_spring(std::optional<PointerSpring> spring) {
     if (!spring) {
         if (spring_) withdraw_pointer_spring(model_, state_, *spring_);
@@ -266,7 +273,7 @@ void Run::set_pointer_spring(std::optional<PointerSpring> spring) {
         return;
     }
     if (spring_) withdraw_pointer_spring(model_, state_, *spring_);
-    spring_ = HeldPointerSpring{*spring, {}};
+    spring_ = hold_pointer_spring(state_, *spring);
 }
 
 } // namespace hmps

@@ -83,9 +83,8 @@ class Run {
 
   private:
     template <class Body> friend void advance_run_to_step(Body&, RunRecord&, long long, long long);
-    static EnergyTerms terms(const Energies& e) {
-        return {e.total(), e.balance(), e.external_work, e.dissipated};
-    }
+    // The balance's terms; a held pointer spring adds its energy to the scale.
+    EnergyTerms terms(const Energies& e) const;
     // `count` steps in one engine call, which runs them in one parallel region; the per-step
     // records are filled in from the probe positions it returns.
     void step_engine(long long count);

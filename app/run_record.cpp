@@ -68,12 +68,12 @@ long long RunRecord::steps_to_next_event(long long step, double time, long long 
 
 void RunRecord::update_energy_scale(const EnergyTerms& e) {
     energy_scale_ = std::max({energy_scale_, std::abs(initial_energy_), std::abs(e.external_work),
-                              std::abs(e.dissipated)});
+                              std::abs(e.dissipated), std::abs(e.held)});
 }
 
 double RunRecord::energy_error(const EnergyTerms& e) const {
-    const double scale =
-        std::max({energy_scale_, std::abs(e.external_work), std::abs(e.dissipated)});
+    const double scale = std::max(
+        {energy_scale_, std::abs(e.external_work), std::abs(e.dissipated), std::abs(e.held)});
     return scale == 0.0 ? 0.0 : std::abs(e.balance - initial_balance_) / scale;
 }
 

@@ -45,6 +45,10 @@ struct EnergyTerms {
     double total = 0.0;
     double balance = 0.0; // total - external_work + dissipated: conserved
     double external_work = 0.0, dissipated = 0.0;
+    // J: energy held by an interaction outside the balance (a grab's pointer spring), which
+    // widens the scale as the work terms do: the leapfrog's shadow energy of its force,
+    // dt^2 |F|^2 / 8m, shows in the balance before the spring's work builds up.
+    double held = 0.0;
 };
 
 // "master 12 (reference x, y, z m)", for failure messages.

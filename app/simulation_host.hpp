@@ -108,6 +108,7 @@ class SimulationHost {
     struct Command {
         std::function<void()> apply; // empty for a step command
         long long steps = 0;         // a step command: steps to make before the next command
+        bool publishes = false;      // apply publishes before its future is ready (set, call)
     };
     struct SpeedSample {
         double wall, time;
@@ -115,7 +116,7 @@ class SimulationHost {
     void push(Command command);
     void loop();
     // Applies queued commands in order until a step command or the queue's end; true when one
-    // was applied.
+    // that does not publish itself was applied.
     bool apply_commands(std::unique_lock<std::mutex>& lock);
     // One chunk of steps (a step command's, or the pacing's while running); false when none
     // was due, with wait set to the wall seconds until the next one (< 0: until woken).

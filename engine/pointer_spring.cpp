@@ -104,14 +104,29 @@ std::array<double, 3> attachment_velocity(const State& state, const PointerSprin
     return weighted(state.velocity, spring);
 }
 
+HeldPointerSpring hold_pointer_spring(const State& state, const PointerSpring& spring) {
+    return {spring, {}, attachment_point(state, spring)};
+}
+
+double pointer_spring_energy(const Model& model, const State& state, const HeldPointerSpring& held,
+                             double dt) {
+    const PointerSpringConstants constants = pointer_spring_constants(model, held.spring, dt);
+    const std::array<double, 3> x = attachment_point(state, held.spring);
+    const double stretch =
+        std::hypot(held.pulled_to[0] - x[0], held.pulled_to[1] - x[1], held.pulled_to[2] - x[2]);
+    return 0.5 * std::min(constants.stiffness * stretch, constants.max_force) * stretch;
+}
+
 void apply_pointer_spring(const Model& model, State& state, HeldPointerSpring& held, double dt) {
     const PointerSpring& spring = held.spring;
     const PointerSpringConstants constants = pointer_spring_constants(model, spring, dt);
     const std::array<double, 3> x = attachment_point(state, spring);
     const std::array<double, 3> v = attachment_velocity(state, spring);
     std::array<double, 3> force;
-    for (int c = 0; c < 3; ++c)
-        force[c] = constants.stiffness * (spring.target[c] - x[c]) - constants.damping * v[c];
+    for (int c = 0; c < 3; ++c) {
+        held.pulled_to[c] += omega_dt * (spring.target[c] - held.pulled_to[c]);
+        force[c] = constants.stiffness * (held.pulled_to[c] - x[c]) - constants.damping * v[c];
+    }
     const double magnitude = std::hypot(force[0], force[1], force[2]);
     if (magnitude > constants.max_force)
         for (double& f : force)

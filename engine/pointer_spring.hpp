@@ -22,10 +22,20 @@ struct PointerSpring {
 // A spring while it is held, with the force it applied at the end of the last step: that
 // force is in state.force, so the next step's first half kick uses it and its work is the
 // trapezoid's first half.
+// The spring pulls toward `pulled_to`, which follows spring.target with the spring's own time
+// constant (a step moves it 0.05 of the way): a yank of the pointer, a jump of the target
+// between two frames, then loads the sheet over ~20 steps as a hand would, instead of in one
+// step. A sudden force would put its leapfrog shadow energy, dt^2 |F|^2 / 8m, into the energy
+// balance before the work it does builds up, and set off the energy check of a sheet at rest.
 struct HeldPointerSpring {
     PointerSpring spring;
-    std::array<double, 3> force{}; // N, on the attachment point
+    std::array<double, 3> force{};     // N, on the attachment point
+    std::array<double, 3> pulled_to{}; // m, where the spring pulls now
 };
+
+// A spring taking hold of the state: it pulls toward the attachment point itself, so no
+// force acts until the target moves away from it.
+HeldPointerSpring hold_pointer_spring(const State& state, const PointerSpring& spring);
 
 // The spring's constants for a step of length dt: the attached mass m_a = sum w m, k = factor
 // m_a (0.05 / dt)^2 (omega dt = 0.05, far inside the leapfrog's stability limit of 2, so the
@@ -52,8 +62,14 @@ void check_pointer_spring(const Model& model, const PointerSpring& spring);
 std::array<double, 3> attachment_point(const State& state, const PointerSpring& spring);
 std::array<double, 3> attachment_velocity(const State& state, const PointerSpring& spring);
 
+// J: the energy the stretched spring holds, 1/2 min(k |d|, max_force) |d| for the stretch
+// d = pulled_to - x_a.
+double pointer_spring_energy(const Model& model, const State& state, const HeldPointerSpring& held,
+                             double dt);
+
 // Inside a step, at t + dt after the other forces (positions at t + dt, velocities at the half
-// step): F = k (target - x_a) - c v_a, |F| capped, w F added to the force of each master that
+// step): pulled_to moves 0.05 of the way to the target, then F = k (pulled_to - x_a) - c v_a,
+// |F| capped, w F added to the force of each master that
 // is not fixed; first adds dt/2 (P_old + P_new) to state.external_work, with P the power
 // sum w F . v of the last and the new force on those masters at the half-step velocities (as
 // apply_loads does), so the energy balance counts it as the work of an external agent.

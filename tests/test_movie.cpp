@@ -3,13 +3,17 @@
 // movie untouched. Short, coarse and small so each test takes a fraction of a second.
 #include "app_test_support.hpp"
 
+#include "app/movie_encoder.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <poll.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 using namespace hmps;
 using namespace hmps::test;
@@ -192,4 +196,25 @@ TEST_CASE("a movie target that is a directory is refused before the run", "[movi
     CHECK_THAT(result.err, Contains("-o " + movie) && Contains(std::strerror(EISDIR)));
     CHECK(std::filesystem::is_directory(movie));
     CHECK_FALSE(std::filesystem::exists(directory.file("out/summary.json")));
+}
+
+TEST_CASE("ffmpeg inherits no descriptor above 2", "[movie]") {
+    // A pipe made without close-on-exec, as Asio makes its sockets: if ffmpeg inherited its
+    // write end, the read end would see no end of file until ffmpeg exits.
+    ScratchDirectory directory;
+    const std::string fake = directory.file("ffmpeg");
+    write_text(fake, "#!/bin/sh\ncat >/dev/null\n"); // reads its input until the movie ends
+    REQUIRE(::chmod(fake.c_str(), 0755) == 0);
+    const EnvironmentVariable reading("HMPS_FFMPEG", fake);
+    int ends[2];
+    REQUIRE(::pipe(ends) == 0);
+    {
+        MovieEncoder encoder(directory.file("m.mp4"), 32, 32, 10.0);
+        ::close(ends[1]);
+        pollfd read_end{ends[0], POLLIN, 0};
+        REQUIRE(::poll(&read_end, 1, 5000) == 1); // 5 s: only an inherited end waits that long
+        char byte;
+        CHECK(::read(ends[0], &byte, 1) == 0); // end of file while ffmpeg still runs
+    }
+    ::close(ends[0]);
 }
