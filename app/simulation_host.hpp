@@ -70,7 +70,10 @@ class SimulationHost {
     SimulationHost& operator=(const SimulationHost&) = delete;
 
     // The thread (at nice +5, so that drawing and input stay smooth). stop() joins it within
-    // a chunk; the Session is then the caller's again.
+    // a chunk; the Session is then the caller's again, and the commands not applied yet are
+    // dropped (their futures throw std::future_error, broken_promise). A NumericalFailure
+    // pauses the session and stops the stepping (Session::failure(), the snapshot's failure)
+    // until a reset or a restart key. The run goes on past the scene's end time.
     void start();
     void stop();
 
