@@ -70,7 +70,10 @@ class SimulationHost {
     SimulationHost& operator=(const SimulationHost&) = delete;
 
     // The thread (at nice +5, so that drawing and input stay smooth). stop() joins it within
-    // a chunk; the Session is then the caller's again.
+    // a chunk; the Session is then the caller's again, and the commands not applied yet are
+    // dropped (their futures throw std::future_error, broken_promise). A NumericalFailure
+    // pauses the session and stops the stepping (Session::failure(), the snapshot's failure)
+    // until a reset or a restart key. The run goes on past the scene's end time.
     void start();
     void stop();
 
@@ -108,6 +111,7 @@ class SimulationHost {
     struct Command {
         std::function<void()> apply; // empty for a step command
         long long steps = 0;         // a step command: steps to make before the next command
+        bool publishes = false;      // apply publishes before its future is ready (set, call)
     };
     struct SpeedSample {
         double wall, time;
@@ -115,7 +119,7 @@ class SimulationHost {
     void push(Command command);
     void loop();
     // Applies queued commands in order until a step command or the queue's end; true when one
-    // was applied.
+    // that does not publish itself was applied.
     bool apply_commands(std::unique_lock<std::mutex>& lock);
     // One chunk of steps (a step command's, or the pacing's while running); false when none
     // was due, with wait set to the wall seconds until the next one (< 0: until woken).
