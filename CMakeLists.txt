@@ -147,7 +147,7 @@ if(BUILD_TESTING)
                                     $<TARGET_FILE:hmps>)
   set_tests_properties(browser_page PROPERTIES SKIP_RETURN_CODE 77 LABELS browser TIMEOUT 60)
   # Alone (RUN_SERIAL): the server, Chromium's software decoding and the simulation share the
-  # cores, and the test asserts a frame rate.
+  # cores, and the frame rate and latency it prints should not measure other tests.
   set_tests_properties(browser_e2e PROPERTIES SKIP_RETURN_CODE 77 LABELS browser TIMEOUT 120
                        RUN_SERIAL TRUE ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endif()

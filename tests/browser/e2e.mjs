@@ -262,7 +262,7 @@ async function framesArrive(page, server, options, figures) {
     check((await pageState(page)).status.running === false, "hmps serve should start paused");
     figures.mark = await frameMark(page);
 
-    // (1) frames: the run going, frames counted over 3 s of wall time (a rate measurement),
+    // (1) frames: the run going, frames counted over 3 s of wall time (the rate is printed),
     // while a second client that never acknowledges gets its max_in_flight frames and no more.
     await setRunning(page, true, "click");
     const stalled = await connectStalledClient(server);
@@ -279,8 +279,9 @@ async function framesArrive(page, server, options, figures) {
     figures.kbPerFrame = after.frameBytes / Math.max(after.frames, 1) / 1024;
     figures.statusFps = after.status.fps;
     figures.server = after.status;
-    check(after.drawn >= 5, `only ${after.drawn} frames drawn`);
-    check(figures.fps > 5, `${figures.fps.toFixed(1)} frames/s drawn while running, expected > 5`);
+    // The rate is a printed figure, never a pass/fail test (a shared machine); that frames keep
+    // arriving while the run goes is the assertion.
+    check(after.drawn - before.drawn >= 5, `only ${after.drawn - before.drawn} frames drawn in ${seconds.toFixed(1)} s while running`);
     check(after.decodeErrors === 0, `${after.decodeErrors} frames could not be decoded`);
     check(after.status.time > before.status.time, "simulated time did not advance while running");
     console.log(`${name}: (1) frames: ${after.drawn} drawn, ${figures.fps.toFixed(1)} frames/s over ${seconds.toFixed(1)} s, ${figures.kbPerFrame.toFixed(1)} KiB/frame, no decode errors; a stalled second client got ${stalled.frames} frames`);
