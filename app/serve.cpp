@@ -137,14 +137,17 @@ struct LiveServer::Impl {
     render::Camera scene_camera; // "reset view" goes back to it
     render::Camera camera;
 
-    SimulationHost host;
-    std::unique_ptr<WebServer> server;
-
+    // Before the host: its constructor publishes the first snapshot, which wakes the frame
+    // thread through them.
     std::mutex mutex;
     std::condition_variable wake_up;
     std::deque<Inbound> inbox;
     bool woken = false;
     std::atomic<bool> stopping{false};
+
+    SimulationHost host;
+    std::unique_ptr<WebServer> server;
+
 
     // Frame thread only.
     std::unique_ptr<render::OffscreenContext> context;

@@ -125,18 +125,30 @@ TEST_CASE("hmps serve: hello, frames of the announced size, and a clean stop tha
     CHECK(hello["height"] == 180);
     CHECK(hello["masters"] == 31 * 31);
 
-    REQUIRE(page.read_until([&](const json&) { return page.frames >= 3; }, 20s));
+    // Paused and untouched, it sends the first frame, then after 300 ms of quiet one still
+    // frame (flag 1), and then nothing: frames are drawn only when something changed.
+    REQUIRE(page.read_until(
+        [&](const json&) { return page.frames >= 1 && (page.last_header.flags & serve::frame_still); },
+        20s));
+    const int frames_when_still = page.frames;
+    CHECK(frames_when_still == 2);
+    // It starts paused at t = 0.
+    CHECK((page.last_header.flags & serve::frame_paused) != 0);
+    CHECK(page.last_header.time == 0.0);
+    CHECK_FALSE(page.read_until([&](const json&) { return page.frames > frames_when_still; }, 1s));
+
+    // An input batch draws a frame that says it applied the batch.
+    page.send(json::parse(R"({"type":"input","seq":7,"events":[{"e":"move","x":100,"y":90}]})"));
+    REQUIRE(page.read_until([&](const json&) { return page.last_header.input_seq >= 7; }, 20s));
     CHECK(page.last_header.width == 320);
     CHECK(page.last_header.height == 180);
+    CHECK((page.last_header.flags & serve::frame_still) == 0);
     REQUIRE(page.last_jpeg.size() > 2);
     CHECK(static_cast<unsigned char>(page.last_jpeg[0]) == 0xFF);
     CHECK(static_cast<unsigned char>(page.last_jpeg[1]) == 0xD8);
     const render::Image image = render::decode_jpeg(page.last_jpeg);
     CHECK(image.width == 320);
     CHECK(image.height == 180);
-    // It starts paused at t = 0.
-    CHECK((page.last_header.flags & serve::frame_paused) != 0);
-    CHECK(page.last_header.time == 0.0);
 
     CHECK(thread.stop() == exit_ok);
     CHECK(std::filesystem::exists(out.path() / "summary.json"));
