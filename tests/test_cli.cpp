@@ -131,7 +131,16 @@ TEST_CASE("bad flags name the flag and what it allows", "[cli][errors]") {
     CHECK_THAT(parse_error({"run"}), Contains("missing SCENE"));
     CHECK_THAT(parse_error({"run", "a.toml", "b.toml"}), Contains("b.toml"));
     CHECK_THAT(parse_error({"fly"}),
-               Contains("fly") && Contains("allowed: run, render, record, snapshot, keys"));
+               Contains("fly") && Contains("allowed: run, render, record, snapshot, serve, keys"));
+    CHECK_THAT(parse_error({"serve", "s.toml", "--port", "-1"}),
+               Contains("--port") && Contains("0..65535"));
+    CHECK_THAT(parse_error({"serve", "s.toml", "--quality", "99"}),
+               Contains("--quality") && Contains("50..95"));
+    CHECK_THAT(parse_error({"serve", "s.toml", "--fps-cap", "0"}),
+               Contains("--fps-cap") && Contains("1..120"));
+    CHECK_THAT(parse_error({"serve", "s.toml", "--bind", ""}), Contains("--bind"));
+    CHECK_THAT(parse_error({"serve", "s.toml", "--frames", "f"}),
+               Contains("serve: unknown option --frames") && Contains("--test-hooks"));
     CHECK_THAT(parse_error({}), Contains("missing command"));
 }
 

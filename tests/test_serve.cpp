@@ -258,6 +258,17 @@ TEST_CASE("hmps serve: bad input is refused before listening", "[serve][cli]") {
     options.overrides = {"render.width=2560", "render.height=1440"};
     CHECK_THROWS_WITH(serve::LiveServer(options), Catch::Contains("1920x1080"));
 
+    options = cantilever_options(out);
+    options.bind = "not-an-address";
+    CHECK_THROWS_WITH(serve::LiveServer(options), Catch::Contains("--bind"));
+
+    // A port in use: exit 2 with the message, before anything is served.
+    serve::LiveServer first(cantilever_options(out));
+    ScratchDirectory other_out;
+    options = cantilever_options(other_out);
+    options.port = first.port();
+    CHECK_THROWS_WITH(serve::LiveServer(options), Catch::Contains("--port"));
+
     const CommandResult result = run_hmps({"serve", cantilever_path, "--port", "70000"});
     CHECK(result.exit_code == exit_bad_input);
     CHECK(result.err.find("--port") != std::string::npos);
