@@ -99,8 +99,8 @@ std::vector<Flag> flags_of(CommandKind kind) {
     case CommandKind::snapshot:
         return {time, output, set, size, threads, quiet, from};
     case CommandKind::serve:
-        return {port,    bind,   size,    out,        set,  threads, until,
-                fps_cap, quality, time_scale, test_hooks, quiet};
+        return {port,  bind,    size,    out,        set,        threads,
+                until, fps_cap, quality, time_scale, test_hooks, quiet};
     default:
         return {};
     }
@@ -287,8 +287,8 @@ void apply_flag(const FlagSpec& spec, const std::string& value, CommandKind kind
     case Flag::port: {
         const long port = parse_integer(flag, value, std::string(spec.allowed));
         if (port < 0 || port > 65535)
-            throw InputError(flag + ": " + value + " is out of range; allowed: " +
-                             std::string(spec.allowed));
+            throw InputError(flag + ": " + value +
+                             " is out of range; allowed: " + std::string(spec.allowed));
         options.port = static_cast<int>(port);
         break;
     }
@@ -298,16 +298,16 @@ void apply_flag(const FlagSpec& spec, const std::string& value, CommandKind kind
     case Flag::fps_cap: {
         const double fps = parse_number(flag, value, std::string(spec.allowed));
         if (fps < 1.0 || fps > 120.0)
-            throw InputError(flag + ": " + value + " is out of range; allowed: " +
-                             std::string(spec.allowed));
+            throw InputError(flag + ": " + value +
+                             " is out of range; allowed: " + std::string(spec.allowed));
         options.fps_cap = fps;
         break;
     }
     case Flag::quality: {
         const long quality = parse_integer(flag, value, std::string(spec.allowed));
         if (quality < 50 || quality > 95)
-            throw InputError(flag + ": " + value + " is out of range; allowed: " +
-                             std::string(spec.allowed));
+            throw InputError(flag + ": " + value +
+                             " is out of range; allowed: " + std::string(spec.allowed));
         options.quality = static_cast<int>(quality);
         break;
     }

@@ -88,8 +88,7 @@ void check_frame_size(const Session& session) {
     const std::string allowed = "an even width and height, at most 1920x1080";
     if (render.width > 1920 || render.height > 1080 || render.width % 2 || render.height % 2)
         throw InputError("--size: " + std::to_string(render.width) + "x" +
-                         std::to_string(render.height) + " cannot be served; allowed: " +
-                         allowed);
+                         std::to_string(render.height) + " cannot be served; allowed: " + allowed);
 }
 
 std::string kind_of(const fs::path& name) {
@@ -148,7 +147,6 @@ struct LiveServer::Impl {
     SimulationHost host;
     std::unique_ptr<WebServer> server;
 
-
     // Frame thread only.
     std::unique_ptr<render::OffscreenContext> context;
     std::unique_ptr<render::Renderer> renderer;
@@ -190,9 +188,8 @@ LiveServer::Impl::Impl(const CommandOptions& options)
       out(output_directory_of(options, session)), token(make_token()),
       width(session.scene().render.width), height(session.scene().render.height),
       fps_cap(options.fps_cap > 0.0 ? options.fps_cap : (width * height <= 640 * 360 ? 60 : 30)),
-      parameters(panel_parameters(session)),
-      render(session.scene().render), scene_camera(render.camera), camera(render.camera),
-      host(session, [this] { wake(); }) {
+      parameters(panel_parameters(session)), render(session.scene().render),
+      scene_camera(render.camera), camera(render.camera), host(session, [this] { wake(); }) {
     for (const Probe& probe : session.run().probes())
         probe_names.push_back(probe.name);
     WebServerConfig config;
@@ -259,9 +256,8 @@ PanelState LiveServer::Impl::panel_state() const {
     state.recorded_frames = movie_frames;
     state.recorded_seconds = static_cast<double>(movie_frames) / render.fps;
     for (const ParameterInfo& info : parameters)
-        state.parameters.push_back({info.key, info.label, info.unit, info.min, info.max,
-                                    info.value, info.logarithmic, info.effect == "restart",
-                                    info.value_format});
+        state.parameters.push_back({info.key, info.label, info.unit, info.min, info.max, info.value,
+                                    info.logarithmic, info.effect == "restart", info.value_format});
     const KeySpec& field = key_spec(scene_key_table(), "render.field");
     for (std::string_view choice : field.choices)
         state.fields.emplace_back(choice);
@@ -294,31 +290,29 @@ void LiveServer::Impl::add_output(const std::string& name) {
 void LiveServer::Impl::handle_set(int client, const std::string& key, const std::string& value) {
     auto result = std::make_shared<std::string>();
     auto settings = std::make_shared<RenderSettings>();
-    calls.push_back(
-        {client,
-         host.call([result, settings, key, value](Session& live) {
-             *result = refusal(live, key);
-             if (!result->empty()) return;
-             try {
-                 live.set(key, value);
-             } catch (const InputError& error) {
-                 *result = error.what();
-             }
-             *settings = live.scene().render;
-         }),
-         [this, client, result, settings, key, value] {
-             if (!result->empty()) {
-                 server->send_text(client, error_text(*result));
-                 return;
-             }
-             const bool camera_key = key.starts_with("camera.");
-             render = *settings;
-             if (key == "render.time_scale") host.set_time_scale(render.time_scale);
-             if (camera_key) scene_camera = camera = settings->camera;
-             for (ParameterInfo& info : parameters)
-                 if (info.key == key) info.value = slider_value(info, value);
-             view_changed = status_due = true;
-         }});
+    calls.push_back({client, host.call([result, settings, key, value](Session& live) {
+                         *result = refusal(live, key);
+                         if (!result->empty()) return;
+                         try {
+                             live.set(key, value);
+                         } catch (const InputError& error) {
+                             *result = error.what();
+                         }
+                         *settings = live.scene().render;
+                     }),
+                     [this, client, result, settings, key, value] {
+                         if (!result->empty()) {
+                             server->send_text(client, error_text(*result));
+                             return;
+                         }
+                         const bool camera_key = key.starts_with("camera.");
+                         render = *settings;
+                         if (key == "render.time_scale") host.set_time_scale(render.time_scale);
+                         if (camera_key) scene_camera = camera = settings->camera;
+                         for (ParameterInfo& info : parameters)
+                             if (info.key == key) info.value = slider_value(info, value);
+                         view_changed = status_due = true;
+                     }});
 }
 
 void LiveServer::Impl::start_recording(int client) {
@@ -402,46 +396,44 @@ void LiveServer::Impl::handle_command(int client, const Command& command) {
     } else if (name == "save_outputs") {
         const fs::path directory = out;
         auto failure = std::make_shared<std::string>();
-        calls.push_back({client,
-                         host.call([directory, failure](Session& live) {
-                             try {
-                                 live.write_run_outputs(directory);
-                             } catch (const InputError& error) {
-                                 *failure = error.what();
-                             }
-                         }),
-                         [this, client, failure] {
-                             if (!failure->empty()) {
-                                 server->send_text(client, error_text(*failure));
-                                 return;
-                             }
-                             for (const char* file :
-                                  {"timeseries.csv", "summary.json", "changes.jsonl"})
-                                 add_output(file);
-                         }});
-    } else if (name == "save_vtk") {
-        const fs::path directory = out;
-        auto written = std::make_shared<std::string>();
-        auto failure = std::make_shared<std::string>();
         calls.push_back(
-            {client,
-             host.call([directory, written, failure](Session& live) {
-                 char step[32];
-                 std::snprintf(step, sizeof step, "-%08lld", live.steps());
-                 const std::string file = live.scene().name + step + live.vtk_extension();
+            {client, host.call([directory, failure](Session& live) {
                  try {
-                     write_files(directory, {{file, live.vtk_text()}});
-                     *written = file;
+                     live.write_run_outputs(directory);
                  } catch (const InputError& error) {
                      *failure = error.what();
                  }
              }),
-             [this, client, written, failure] {
-                 if (!failure->empty())
+             [this, client, failure] {
+                 if (!failure->empty()) {
                      server->send_text(client, error_text(*failure));
-                 else
-                     add_output(*written);
+                     return;
+                 }
+                 for (const char* file : {"timeseries.csv", "summary.json", "changes.jsonl"})
+                     add_output(file);
              }});
+    } else if (name == "save_vtk") {
+        const fs::path directory = out;
+        auto written = std::make_shared<std::string>();
+        auto failure = std::make_shared<std::string>();
+        calls.push_back({client, host.call([directory, written, failure](Session& live) {
+                             char step[32];
+                             std::snprintf(step, sizeof step, "-%08lld", live.steps());
+                             const std::string file =
+                                 live.scene().name + step + live.vtk_extension();
+                             try {
+                                 write_files(directory, {{file, live.vtk_text()}});
+                                 *written = file;
+                             } catch (const InputError& error) {
+                                 *failure = error.what();
+                             }
+                         }),
+                         [this, client, written, failure] {
+                             if (!failure->empty())
+                                 server->send_text(client, error_text(*failure));
+                             else
+                                 add_output(*written);
+                         }});
     }
     view_changed = status_due = true;
 }
@@ -450,9 +442,8 @@ void LiveServer::Impl::route_input(const InputBatch& batch) {
     input_seq = batch.seq;
     input_arrivals.emplace_back(batch.seq, Clock::now());
     if (input_arrivals.size() > latency_window) input_arrivals.pop_front();
-    const RouterOutput routed =
-        router.route(batch.events, shown_view, camera, imgui_wants_keyboard,
-                     seconds_between(Clock::time_point{}, Clock::now()));
+    const RouterOutput routed = router.route(batch.events, shown_view, camera, imgui_wants_keyboard,
+                                             seconds_between(Clock::time_point{}, Clock::now()));
     for (const render::InputEvent& event : routed.to_imgui)
         imgui_input.push(event);
     const DisplaySnapshot* snapshot = shown_snapshot.get();
@@ -606,9 +597,9 @@ bool LiveServer::Impl::draw_live_frame(bool still) {
     renderer->draw(*snapshot->model, snapshot->state, draw, camera, &snapshot->info, image,
                    &interactive);
     const Clock::time_point drawn = Clock::now();
-    const std::string jpeg = render::encode_jpeg(
-        image, still ? still_quality : options.quality,
-        still ? render::Chroma::full_444 : render::Chroma::subsampled_420);
+    const std::string jpeg =
+        render::encode_jpeg(image, still ? still_quality : options.quality,
+                            still ? render::Chroma::full_444 : render::Chroma::subsampled_420);
     const Clock::time_point encoded = Clock::now();
     draw_ms = 1e3 * seconds_between(start, drawn);
     encode_ms = 1e3 * seconds_between(drawn, encoded);
@@ -760,8 +751,7 @@ int LiveServer::Impl::serve() {
         if (progressed) {
             last_change = Clock::now();
             still_sent = false;
-            if (snapshot->running != (shown_snapshot && shown_snapshot->running))
-                status_due = true;
+            if (snapshot->running != (shown_snapshot && shown_snapshot->running)) status_due = true;
         }
         const Clock::time_point moment = Clock::now();
         const bool interactive = view_changed || imgui_input.pending();
@@ -818,8 +808,7 @@ int execute_serve(const CommandOptions& options, const Console& console) {
     console.out << "hmps serve: " << server.scene_name() << " at " << server.url()
                 << " (Ctrl-C to stop)" << std::endl;
     const int code = server.serve();
-    if (!options.quiet)
-        console.out << "  outputs in " << server.output_directory() << "\n";
+    if (!options.quiet) console.out << "  outputs in " << server.output_directory() << "\n";
     return code;
 }
 

@@ -50,34 +50,33 @@ std::string status_message(const StatusFacts& facts) {
     json parameters = json::object();
     for (const auto& [key, value] : facts.parameters)
         parameters[key] = number(value);
-    json message = {
-        {"type", "status"},
-        {"frame", facts.frame},
-        {"time", number(facts.time)},
-        {"step", facts.step},
-        {"running", facts.running},
-        {"speed", number(facts.speed)},
-        {"achieved_speed", number(facts.achieved_speed)},
-        {"energy_error", number(facts.energy_error)},
-        {"failure", facts.failure},
-        {"recording",
-         {{"active", facts.recording},
-          {"frames", facts.recorded_frames},
-          {"seconds", number(facts.recorded_seconds)}}},
-        {"grab", {{"active", facts.grab}, {"masters", facts.grab_masters}}},
-        {"probe", {{"name", facts.probe_name}, {"uz", number(facts.probe_uz)}}},
-        {"camera",
-         {{"azimuth", number(facts.azimuth)},
-          {"elevation", number(facts.elevation)},
-          {"distance", number(facts.distance)}}},
-        {"parameters", parameters},
-        {"draw_ms", number(facts.draw_ms)},
-        {"encode_ms", number(facts.encode_ms)},
-        {"fps", number(facts.fps)},
-        {"input_latency_ms",
-         {{"median", number(facts.input_latency_ms.median)},
-          {"p95", number(facts.input_latency_ms.p95)},
-          {"count", facts.input_latency_ms.count}}}};
+    json message = {{"type", "status"},
+                    {"frame", facts.frame},
+                    {"time", number(facts.time)},
+                    {"step", facts.step},
+                    {"running", facts.running},
+                    {"speed", number(facts.speed)},
+                    {"achieved_speed", number(facts.achieved_speed)},
+                    {"energy_error", number(facts.energy_error)},
+                    {"failure", facts.failure},
+                    {"recording",
+                     {{"active", facts.recording},
+                      {"frames", facts.recorded_frames},
+                      {"seconds", number(facts.recorded_seconds)}}},
+                    {"grab", {{"active", facts.grab}, {"masters", facts.grab_masters}}},
+                    {"probe", {{"name", facts.probe_name}, {"uz", number(facts.probe_uz)}}},
+                    {"camera",
+                     {{"azimuth", number(facts.azimuth)},
+                      {"elevation", number(facts.elevation)},
+                      {"distance", number(facts.distance)}}},
+                    {"parameters", parameters},
+                    {"draw_ms", number(facts.draw_ms)},
+                    {"encode_ms", number(facts.encode_ms)},
+                    {"fps", number(facts.fps)},
+                    {"input_latency_ms",
+                     {{"median", number(facts.input_latency_ms.median)},
+                      {"p95", number(facts.input_latency_ms.p95)},
+                      {"count", facts.input_latency_ms.count}}}};
     if (facts.widgets) {
         json widgets = json::object();
         for (const auto& [name, rect] : *facts.widgets)
@@ -85,8 +84,8 @@ std::string status_message(const StatusFacts& facts) {
         message["widgets"] = widgets;
     }
     if (facts.probe_pixel)
-        message["probe_pixel"] = json::array({number(facts.probe_pixel->first),
-                                              number(facts.probe_pixel->second)});
+        message["probe_pixel"] =
+            json::array({number(facts.probe_pixel->first), number(facts.probe_pixel->second)});
     return message.dump();
 }
 

@@ -16,9 +16,9 @@ namespace hmps::serve {
 struct ParameterInfo {
     std::string key, label, unit;
     double min = 0.0, max = 0.0, value = 0.0;
-    std::string effect; // "display", "live", "rebuild-keep-state" or "restart"
-    bool logarithmic = false;             // a slider over decades
-    std::string value_format = "%.6g";    // printf of the value text a slider sets
+    std::string effect;                // "display", "live", "rebuild-keep-state" or "restart"
+    bool logarithmic = false;          // a slider over decades
+    std::string value_format = "%.6g"; // printf of the value text a slider sets
 };
 
 struct HelloFacts {

@@ -205,18 +205,19 @@ int main(int argc, char** argv) {
         const nlohmann::json none;
         const nlohmann::json& server_latency =
             last_status.contains("input_latency_ms") ? last_status["input_latency_ms"] : none;
-        std::printf("frames_per_s=%.1f frames=%lld seconds=%.1f size=%dx%d kb_per_frame=%.1f "
-                    "client_latency_median_ms=%.1f client_latency_p95_ms=%.1f batches=%zu/%u "
-                    "server_latency_median_ms=%.1f server_latency_p95_ms=%.1f draw_ms=%.1f "
-                    "encode_ms=%.2f achieved_speed=%.3g\n",
-                    frames / elapsed, frames, elapsed, width, height,
-                    frames ? double(frame_bytes) / frames / 1e3 : 0.0, percentile(latencies, 0.5),
-                    percentile(latencies, 0.95), latencies.size(), next_seq - 1,
-                    figure(server_latency.is_object() ? server_latency.value("median", none) : none),
-                    figure(server_latency.is_object() ? server_latency.value("p95", none) : none),
-                    figure(last_status.value("draw_ms", none)),
-                    figure(last_status.value("encode_ms", none)),
-                    figure(last_status.value("achieved_speed", none)));
+        std::printf(
+            "frames_per_s=%.1f frames=%lld seconds=%.1f size=%dx%d kb_per_frame=%.1f "
+            "client_latency_median_ms=%.1f client_latency_p95_ms=%.1f batches=%zu/%u "
+            "server_latency_median_ms=%.1f server_latency_p95_ms=%.1f draw_ms=%.1f "
+            "encode_ms=%.2f achieved_speed=%.3g\n",
+            frames / elapsed, frames, elapsed, width, height,
+            frames ? double(frame_bytes) / frames / 1e3 : 0.0, percentile(latencies, 0.5),
+            percentile(latencies, 0.95), latencies.size(), next_seq - 1,
+            figure(server_latency.is_object() ? server_latency.value("median", none) : none),
+            figure(server_latency.is_object() ? server_latency.value("p95", none) : none),
+            figure(last_status.value("draw_ms", none)),
+            figure(last_status.value("encode_ms", none)),
+            figure(last_status.value("achieved_speed", none)));
         client.close();
         return frames > 0 ? 0 : 1;
     } catch (const std::exception& error) {

@@ -3,9 +3,9 @@
 // the engine's data.
 #pragma once
 
+#include "drawn_view.hpp"
 #include "image.hpp"
 #include "offscreen_context.hpp"
-#include "drawn_view.hpp"
 #include "view_transform.hpp"
 
 #include "engine/diagnostics.hpp"
@@ -94,7 +94,6 @@ struct FrameInfo {
     std::vector<float> energy_error_history; // relative energy error at the same times
 };
 
-
 // What an interactive frame (hmps serve) adds to a drawing: input for ImGui, the controls
 // window(s), and optionally a second image without the controls (the movie's frame).
 struct InteractiveFrame {
@@ -109,7 +108,6 @@ struct InteractiveFrame {
     // popups): scene, overlay and colour bar, what `record` would write.
     Image* without_controls = nullptr;
 };
-
 
 class Renderer {
   public:

@@ -128,7 +128,9 @@ TEST_CASE("hmps serve: hello, frames of the announced size, and a clean stop tha
     // Paused and untouched, it sends the first frame, then after 300 ms of quiet one still
     // frame (flag 1), and then nothing: frames are drawn only when something changed.
     REQUIRE(page.read_until(
-        [&](const json&) { return page.frames >= 1 && (page.last_header.flags & serve::frame_still); },
+        [&](const json&) {
+            return page.frames >= 1 && (page.last_header.flags & serve::frame_still);
+        },
         20s));
     const int frames_when_still = page.frames;
     CHECK(frames_when_still == 2);
