@@ -293,8 +293,9 @@ TEST_CASE("results are bit-identical on 1 and 2 threads", "[integrator][determin
         const State one = run(1), two = run(2);
         omp_set_num_threads(omp_get_num_procs());
         const auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
+            // memcmp takes no null pointer, which an empty vector's data() may be.
             return a.size() == b.size() &&
-                   std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+                   (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
         };
         CHECK(same(one.position, two.position));
         CHECK(same(one.velocity, two.velocity));
