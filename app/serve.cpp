@@ -725,6 +725,15 @@ int LiveServer::Impl::serve() {
         // Sleep until a message, a snapshot, a client's ack, or the next deadline: a status,
         // a frame the cap held back, or the still frame after a quiet spell.
         Clock::time_point deadline = now + std::chrono::milliseconds(100);
+        const auto after = [](Clock::time_point from, double seconds) {
+            return from + std::chrono::duration_cast<Clock::duration>(
+                              std::chrono::duration<double>(seconds));
+        };
+        // A snapshot the cap held back is drawn when the cap allows, not at the next publish.
+        if (const auto latest = host.latest(); latest && latest->sequence != drawn_sequence)
+            deadline = std::min(deadline, after(last_frame, 1.0 / fps_cap));
+        if (!still_sent) deadline = std::min(deadline, after(last_change, still_after_s));
+        deadline = std::max(deadline, now);
         {
             std::unique_lock lock(mutex);
             wake_up.wait_until(lock, deadline, [&] { return woken || !inbox.empty() || stopping; });
