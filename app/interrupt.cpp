@@ -6,6 +6,7 @@
 #include <climits>
 #include <csignal>
 #include <cstring>
+#include <time.h>
 #include <unistd.h>
 
 namespace hmps {
@@ -67,8 +68,15 @@ void series_file(const SeriesSlot& slot, long long number, char* path) {
         const pid_t pid = child.load(std::memory_order_acquire);
         if (pid > 0) ::kill(pid, SIGKILL);
     }
-    for (CleanupSlot& slot : cleanup)
-        if (slot.state.load(std::memory_order_acquire) == ready) ::unlink(slot.path);
+    // Another thread (the encoder's) may be creating a registered temporary right now, after
+    // its slot was registered and after a first unlink: unlink the registered paths again a
+    // few times over 30 ms (nanosleep is async-signal-safe) so that no temporary survives.
+    for (int pass = 0; pass < 4; ++pass) {
+        for (CleanupSlot& slot : cleanup)
+            if (slot.state.load(std::memory_order_acquire) == ready) ::unlink(slot.path);
+        const timespec pause = {0, 10'000'000};
+        if (pass < 3) ::nanosleep(&pause, nullptr);
+    }
     char path[PATH_MAX + 64];
     for (SeriesSlot& slot : series) {
         if (slot.state.load(std::memory_order_acquire) != ready) continue;
