@@ -282,6 +282,31 @@ std::vector<StencilPoint> bond_stencil(const ShellGeometry& g, const Bond& bond)
     return points;
 }
 
+// The gradient weights B_j of a quadrilateral stencil (docs/formulation.md §3), offsets X_j in
+// the slave frame (t1 along the bond, ends first). Along the bond the gradient is the ends'
+// difference alone, (f_b - f_a) / L; across it, the least-squares fit of the other masters about
+// the ends' mean value and that slope. This is the limit of least squares weighted towards the
+// ends: equal weights would average the slope over the three rows of an interior stencil, whose
+// factor (1 + 2 cos(k dx)) / 3 for a field of wavenumber k across the bond softens the plate
+// (+2.4 % at dx = L/20 clamped, against +1.0 % with these weights).
+std::vector<Eigen::Vector2d> bond_row_weights(const std::vector<Eigen::Vector2d>& offsets) {
+    const Eigen::Vector2d middle = 0.5 * (offsets[0] + offsets[1]);
+    const double length = offsets[1][0] - offsets[0][0];
+    double yy = 0.0, y = 0.0, xy = 0.0;
+    for (std::size_t j = 2; j < offsets.size(); ++j) {
+        const Eigen::Vector2d x = offsets[j] - middle;
+        yy += x[1] * x[1];
+        y += x[1];
+        xy += x[0] * x[1];
+    }
+    std::vector<Eigen::Vector2d> weights(offsets.size());
+    weights[0] = {-1.0 / length, -0.5 * y / yy + xy / (yy * length)};
+    weights[1] = {1.0 / length, -0.5 * y / yy - xy / (yy * length)};
+    for (std::size_t j = 2; j < offsets.size(); ++j)
+        weights[j] = {0.0, (offsets[j][1] - middle[1]) / yy};
+    return weights;
+}
+
 // The bond's faces as triangles of its stencil (edge_gradient.hpp), or none when a face is not
 // a triangle (the lattices' quadrilaterals keep the least-squares weights).
 std::vector<BondTriangle> bond_triangles(const ShellGeometry& g, const Bond& bond,
@@ -403,18 +428,16 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
         // A degenerate (collinear) stencil cannot measure a surface gradient.
         if (A.determinant() < 1e-8 * A.trace() * A.trace())
             throw std::invalid_argument("geometry: a slave stencil is collinear");
-        const Eigen::Matrix2d A_inverse = A.inverse();
         // On triangles the edge-smoothed weights, which pass the patch test on any mesh.
         const std::vector<BondTriangle> triangles = bond_triangles(g, bond, points, areas);
-        const std::vector<Eigen::Vector2d> smoothed =
-            triangles.empty() ? std::vector<Eigen::Vector2d>{}
-                              : edge_smoothed_weights(offsets, triangles);
+        const std::vector<Eigen::Vector2d> weights = triangles.empty()
+                                                         ? bond_row_weights(offsets)
+                                                         : edge_smoothed_weights(offsets, triangles);
 
         Eigen::Matrix<double, 3, 2> G0 = Eigen::Matrix<double, 3, 2>::Zero(), H0 = G0, shift = G0;
         Eigen::Vector3d director_sum = Eigen::Vector3d::Zero();
         for (std::size_t j = 0; j < points.size(); ++j) {
-            const Eigen::Vector2d B =
-                smoothed.empty() ? Eigen::Vector2d(A_inverse * offsets[j]) : smoothed[j];
+            const Eigen::Vector2d& B = weights[j];
             const int master = points[j].master;
             const Eigen::Vector3d D(&m.reference_director[3 * master]);
             m.stencil_master.push_back(master);
