@@ -29,6 +29,7 @@ constexpr Limit at_most(double value) {
 constexpr auto geometry_choices = keyword_names(geometry_keywords);
 constexpr std::string_view rotation_choices[] = {"small", "finite"};
 constexpr std::string_view transverse_shear_choices[] = {"bond", "stencil"};
+constexpr std::string_view across_bond_choices[] = {"chords", "stencil"};
 constexpr std::string_view initial_choices[] = {"rest", "cantilever_mode", "uniform",
                                                 "spin", "random",          "checkerboard"};
 constexpr auto support_choices = keyword_names(constraint_keywords);
@@ -362,6 +363,18 @@ const KeySpec scene_keys[] = {
                     "bending leaves at zero, so thin shells (h << spacing) and triangle meshes "
                     "do not lock; `stencil` the seed's two components from the whole stencil, "
                     "which lock as h / spacing falls (kept for comparison; docs/formulation.md)."},
+    {.path = "model.across_bond",
+     .kind = ValueKind::choice,
+     .presence = Presence::defaulted,
+     .default_value = "\"chords\"",
+     .choices = across_bond_choices,
+     .description = "Membrane strain and curvature across a slave's bond (quadrilateral "
+                    "lattices and meshes): `chords` from the stretch and turn of the chords "
+                    "from the bond's ends to their neighbours, so a curved shell bends without "
+                    "stretching (no membrane locking: the pinched hemisphere within 1.3 % at "
+                    "spacing 0.5) and large rotations are measured to (k dx)^2 / 12; `stencil` "
+                    "from the stencil's gradients, which stiffen a bent curved shell (kept for "
+                    "comparison; docs/formulation.md)."},
     {.path = "model.shear_stabilization",
      .unit = "-",
      .presence = Presence::defaulted,

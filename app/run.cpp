@@ -219,6 +219,7 @@ template <class StateRef, class Visit> void visit_state_arrays(StateRef& state, 
     visit("state.slave_dissipation", state.slave_dissipation);
     visit("state.slave_energy", state.slave_energy);
     visit("state.slave_work", state.slave_work);
+    visit("state.chord_work", state.chord_work);
     visit("state.entry_director_work", state.entry_director_work);
     visit("state.contact_energy", state.contact_energy);
     visit("state.contact_normal_force", state.contact_normal_force);

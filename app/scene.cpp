@@ -893,6 +893,8 @@ class SceneReader {
         scene.transverse_shear = keys_.choice("model.transverse_shear") == 0
                                      ? TransverseShear::bond
                                      : TransverseShear::stencil;
+        scene.across_bond =
+            keys_.choice("model.across_bond") == 0 ? AcrossBond::chords : AcrossBond::stencil;
         if (scene.transverse_shear == TransverseShear::stencil &&
             keys_.has("model.shear_stabilization"))
             keys_.fail("model.shear_stabilization",

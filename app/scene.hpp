@@ -148,6 +148,7 @@ struct Scene {
 
     Rotations rotations = Rotations::finite;
     TransverseShear transverse_shear = TransverseShear::bond;
+    AcrossBond across_bond = AcrossBond::chords;
     double theta_max = 0.0;                         // rad
     double shear_stabilization = 0.01;              // alpha of the bond shear
     std::optional<bool> rotary_inertia_scaling;     // nullopt: "auto" (on when h < spacing)

@@ -440,6 +440,7 @@ Setup build_setup(const Scene& scene) {
     settings.material = scene.material;
     settings.rotations = scene.rotations;
     settings.transverse_shear = scene.transverse_shear;
+    settings.across_bond = scene.across_bond;
     settings.small_rotation_bound = scene.theta_max;
     settings.shear_stabilization = scene.shear_stabilization;
     settings.damping = scene.damping;

@@ -21,14 +21,17 @@ template <int size> void evaluate_slave(const Model& model, State& state, int s)
     const SlaveGradients q = gradients<size>(model, state.position, state.director, s);
     double ds[3];
     const double length = slave_director(model, q, ds);
-    const SlaveMeasures m = measures(model, s, q, ds);
+    const BasicSlaveReference<double> reference = slave_reference(model, s);
+    const SlaveMeasures m = measures(q, ds, reference, model.bond_shear());
 
     const Resultants r = elastic_resultants(model, m, model.shear_weight[s]);
     const double area = model.slave_area[s];
     double* work = &state.slave_work[slave_work_size * s];
     work_densities(r, m, 0.5 * area, &state.slave_energy[3 * s]);
-    write_slave_work(area, r, q, ds, length, model.bond_inverse_length[s], model.bond_shear(),
-                     work);
+    write_slave_work(area, gradient_resultants(r, q, reference), q, ds, length,
+                     model.bond_inverse_length[s], model.bond_shear(), work);
+    write_chord_work(area, r, q, reference,
+                     &state.chord_work[chord_work_size * model.chord_offset[s]]);
     if (model.director_hourglass)
         add_director_hourglass(model, q, state.director, s, state.slave_energy[3 * s + 1], work,
                                state.entry_director_work.data());
@@ -56,11 +59,23 @@ template <bool hourglass> void gather_master(const Model& model, State& state, i
                 g[c] -= entry_work[c];
         }
     }
+    const double* chord_work = state.chord_work.data();
+    for (int k = model.chord_gather_offset[i]; k < model.chord_gather_offset[i + 1]; ++k) {
+        const double sign = model.chord_gather_sign[k];
+        const double* w = &chord_work[chord_work_size * model.chord_gather_chord[k]];
+        for (int c = 0; c < 3; ++c) {
+            f[c] -= sign * w[c];
+            g[c] -= sign * w[3 + c];
+        }
+    }
     for (int c = 0; c < 3; ++c) {
         state.force[3 * i + c] = f[c];
         state.director_force[3 * i + c] = g[c];
     }
 }
+
+// A lane mask for the vector ?: of Lanes (all bits set where true).
+using EndMask = long long __attribute__((vector_size(4 * sizeof(long long))));
 
 // values[index[l]] in lane l.
 [[gnu::always_inline]] inline Lanes lanes_at(const double* values, const int (&index)[lane_count]) {
@@ -77,10 +92,11 @@ template <bool hourglass> void gather_master(const Model& model, State& state, i
     return lanes_at(values.data(), index);
 }
 
-// The slaves slaves[0 .. lane_count - 1], each with the 6-master stencil of an interior bond,
-// the bond shear and no hourglass control, in the lanes of one evaluation: the same operations in
-// the same order as evaluate_slave<6> (the build contracts no multiply-add: -std=c++20, not
-// gnu++20), so the same bits.
+// The slaves slaves[0 .. lane_count - 1], each with the 6-master stencil of an interior bond
+// (and its 4 transverse chords with AcrossBond::chords), the bond shear and no hourglass
+// control, in the lanes of one evaluation: the same operations in the same order as
+// evaluate_slave<6> (the build contracts no multiply-add: -std=c++20, not gnu++20), so the
+// same bits.
 [[gnu::always_inline]] inline void evaluate_lanes(const Model& model, State& state,
                                                   const int* slaves) {
     BasicSlaveGradients<Lanes> q;
@@ -89,6 +105,7 @@ template <bool hourglass> void gather_master(const Model& model, State& state, i
         q.g2[k] = per_slave(model.gradient_shift, 6, slaves, 3 + k);
         q.h1[k] = q.h2[k] = Lanes{};
     }
+    Lanes entry_position[6][3], entry_director[6][3];
     for (int e = 0; e < 6; ++e) {
         int weight1[lane_count], weight2[lane_count], master[lane_count];
         for (int l = 0; l < lane_count; ++l) {
@@ -102,24 +119,53 @@ template <bool hourglass> void gather_master(const Model& model, State& state, i
         for (int k = 0; k < 3; ++k) {
             const Lanes r = lanes_at(state.position.data() + k, master);
             const Lanes d = lanes_at(state.director.data() + k, master);
+            entry_position[e][k] = r;
+            entry_director[e][k] = d;
             q.g1[k] += b1 * r;
             q.g2[k] += b2 * r;
             q.h1[k] += b1 * d;
             q.h2[k] += b2 * d;
         }
     }
-    int end_a[lane_count], end_b[lane_count];
-    for (int l = 0; l < lane_count; ++l) {
-        const int entry = model.stencil_offset[slaves[l]];
-        end_a[l] = 3 * model.stencil_master[entry];
-        end_b[l] = 3 * model.stencil_master[entry + 1];
-    }
     for (int k = 0; k < 3; ++k) {
         const Lanes shift = per_slave(model.bond_shift, 3, slaves, k);
-        q.chord[k] = lanes_at(state.position.data() + k, end_b) -
-                     lanes_at(state.position.data() + k, end_a) + shift;
-        q.director_sum[k] =
-            lanes_at(state.director.data() + k, end_a) + lanes_at(state.director.data() + k, end_b);
+        q.chord[k] = entry_position[1][k] - entry_position[0][k] + shift;
+        q.director_sum[k] = entry_director[0][k] + entry_director[1][k];
+    }
+    const bool tied = model.across_bond == AcrossBond::chords;
+    Lanes chord_coefficient[max_transverse_chords], chord_reference[max_transverse_chords],
+        chord_curvature_reference[max_transverse_chords], chord_tie[2];
+    if (tied) {
+        // Chord c runs from end 0 or 1 to place c + 2 (Model::interior_slaves): the lanes pick
+        // their end's values, which the loop above loaded.
+        q.transverse_chords = max_transverse_chords;
+        for (int c = 0; c < max_transverse_chords; ++c) {
+            int chord[lane_count];
+            EndMask from_b;
+            for (int l = 0; l < lane_count; ++l) {
+                chord[l] = model.chord_offset[slaves[l]] + c;
+                from_b[l] =
+                    model.chord_entry[2 * chord[l]] != model.stencil_offset[slaves[l]] ? -1 : 0;
+            }
+            for (int k = 0; k < 3; ++k) {
+                const Lanes r_end = from_b ? entry_position[1][k] : entry_position[0][k];
+                const Lanes d_end = from_b ? entry_director[1][k] : entry_director[0][k];
+                q.transverse[c][k] = entry_position[c + 2][k] - r_end;
+                q.transverse_turn[c][k] = entry_director[c + 2][k] - d_end;
+            }
+            if (model.chord_shifted)
+                for (int k = 0; k < 3; ++k) {
+                    int shift[lane_count];
+                    for (int l = 0; l < lane_count; ++l)
+                        shift[l] = 3 * chord[l] + k;
+                    q.transverse[c][k] += lanes_at(model.chord_shift.data(), shift);
+                }
+            chord_coefficient[c] = lanes_at(model.chord_coefficient.data(), chord);
+            chord_reference[c] = lanes_at(model.chord_reference.data(), chord);
+            chord_curvature_reference[c] = lanes_at(model.chord_curvature_reference.data(), chord);
+        }
+        for (int c = 0; c < 2; ++c)
+            chord_tie[c] = per_slave(model.chord_tie, 2, slaves, c);
     }
     Lanes ds[3], length;
     normalize_director_sum(q, true, ds, length);
@@ -133,17 +179,29 @@ template <bool hourglass> void gather_master(const Model& model, State& state, i
     const Lanes area = per_slave(model.slave_area, 1, slaves, 0);
     const Lanes inverse_length = per_slave(model.bond_inverse_length, 1, slaves, 0);
     const Lanes shear_weight = per_slave(model.shear_weight, 1, slaves, 0);
-    const BasicSlaveMeasures<Lanes> m = measures(
-        q, ds, BasicSlaveReference<Lanes>{metric0, shear0, curvature0, inverse_length}, true);
+    const BasicSlaveReference<Lanes> reference{metric0,
+                                               shear0,
+                                               curvature0,
+                                               inverse_length,
+                                               chord_coefficient,
+                                               chord_reference,
+                                               chord_curvature_reference,
+                                               chord_tie};
+    const BasicSlaveMeasures<Lanes> m = measures(q, ds, reference, true);
     const BasicResultants<Lanes> r = elastic_resultants(model, m, shear_weight);
-    Lanes energy[3], work[slave_work_size];
+    Lanes energy[3], work[slave_work_size], chord_work[chord_work_size * max_transverse_chords];
     work_densities(r, m, 0.5 * area, energy);
-    write_slave_work(area, r, q, ds, length, inverse_length, true, work);
+    write_slave_work(area, gradient_resultants(r, q, reference), q, ds, length, inverse_length,
+                     true, work);
+    write_chord_work(area, r, q, reference, chord_work);
     for (int l = 0; l < lane_count; ++l) {
         for (int c = 0; c < 3; ++c)
             state.slave_energy[3 * slaves[l] + c] = energy[c][l];
         for (int c = 0; c < slave_work_size; ++c)
             state.slave_work[slave_work_size * slaves[l] + c] = work[c][l];
+        double* out = &state.chord_work[chord_work_size * model.chord_offset[slaves[l]]];
+        for (int c = 0; c < chord_work_size * q.transverse_chords; ++c)
+            out[c] = chord_work[c][l];
     }
 }
 

@@ -41,11 +41,22 @@ constexpr int slave_work_size = 18;
 // the chord r_b - r_a between the bond's masters (stencil entries 0 and 1, + periodic shift)
 // and their director sum d_a + d_b; with the stencil shear (and for director hourglass
 // control) the sum of all stencil directors.
+// The most transverse chords a slave has (Model::chord_*): two per face of its bond.
+constexpr int max_transverse_chords = 4;
+
 template <class T> struct BasicSlaveGradients {
     T g1[3], g2[3], h1[3], h2[3];
     T chord[3];         // bond shear only
     T director_sum[3];  // bond shear: d_a + d_b; stencil shear: sum_j d_j
     T director_mean[3]; // sum_j d_j / n, only with director hourglass control
+    // Only with director hourglass control: the least-squares director gradient
+    // sum_j d_j (A^-1 X_j)^T (Model::hourglass_weight), whose residual map is a projection.
+    T fit1[3], fit2[3];
+    // AcrossBond::chords: the transverse chords c_k = r_other - r_end (+ shift) and
+    // their director differences t_k = d_other - d_end.
+    T transverse[max_transverse_chords][3];
+    T transverse_turn[max_transverse_chords][3];
+    int transverse_chords = 0;
 };
 using SlaveGradients = BasicSlaveGradients<double>;
 
@@ -54,9 +65,9 @@ using SlaveGradients = BasicSlaveGradients<double>;
 // size: the stencil's size when the caller knows it (the slave pass does for the 6 masters of
 // an interior bond and the 4 of a boundary one, so the loop unrolls), 0 for any size.
 template <int size, class T, class PositionOf, class DirectorOf>
-inline BasicSlaveGradients<T> stencil_gradients(const Model& model, int s,
-                                                const PositionOf& position_of,
-                                                const DirectorOf& director_of) {
+[[gnu::always_inline]] inline BasicSlaveGradients<T>
+stencil_gradients(const Model& model, int s, const PositionOf& position_of,
+                  const DirectorOf& director_of) {
     BasicSlaveGradients<T> q;
     const double* shift = &model.gradient_shift[6 * s];
     const int begin = model.stencil_offset[s];
@@ -97,8 +108,34 @@ inline BasicSlaveGradients<T> stencil_gradients(const Model& model, int s,
     }
     if (model.director_hourglass) {
         const double weight = 1.0 / (end - begin);
-        for (int k = 0; k < 3; ++k)
+        for (int k = 0; k < 3; ++k) {
             q.director_mean[k] = weight * stencil_director_sum[k];
+            q.fit1[k] = q.fit2[k] = T{};
+        }
+        for (int e = begin; e < end; ++e) {
+            const double* b = &model.hourglass_weight[2 * e];
+            const T* d = director_of(e);
+            for (int k = 0; k < 3; ++k) {
+                q.fit1[k] += b[0] * d[k];
+                q.fit2[k] += b[1] * d[k];
+            }
+        }
+    }
+    const int chord_begin = model.chord_offset[s];
+    q.transverse_chords = model.chord_offset[s + 1] - chord_begin;
+    for (int c = 0; c < q.transverse_chords; ++c) {
+        const int chord = chord_begin + c;
+        const int end_entry = model.chord_entry[2 * chord];
+        const int other_entry = model.chord_entry[2 * chord + 1];
+        const T *r_end = position_of(end_entry), *r_other = position_of(other_entry);
+        const T *d_end = director_of(end_entry), *d_other = director_of(other_entry);
+        for (int k = 0; k < 3; ++k) {
+            q.transverse[c][k] = r_other[k] - r_end[k];
+            q.transverse_turn[c][k] = d_other[k] - d_end[k];
+        }
+        if (model.chord_shifted)
+            for (int k = 0; k < 3; ++k)
+                q.transverse[c][k] += model.chord_shift[3 * chord + k];
     }
     return q;
 }
@@ -150,10 +187,14 @@ template <class T> struct BasicSlaveMeasures { T eps[3], gam[2], kap[3]; };
 using SlaveMeasures = BasicSlaveMeasures<double>;
 
 // Reference values of a slave for measures(): G0^T G0 and sym(G0^T H0) as (11, 22, 12), the
-// reference shear (2 values) and, for the bond shear, 1 / L of the reference bond.
+// reference shear (2 values), for the bond shear 1 / L of the reference bond and, for the
+// across-bond chords, beta_k, |C_k|^2 and C_k . T_k of its transverse chords and (p, q)
+// (Model::chord_*; unread without chords).
 template <class T> struct BasicSlaveReference {
     const T *metric0, *shear0, *curvature0;
     T inverse_length;
+    const T *chord_coefficient = nullptr, *chord_reference = nullptr,
+            *chord_curvature_reference = nullptr, *chord_tie = nullptr;
 };
 
 // The measures from the gradients and the slave director. The bond shear is the tied shear of
@@ -176,12 +217,35 @@ inline BasicSlaveMeasures<T> measures(const BasicSlaveGradients<T>& q, const T* 
     m.kap[0] = dot3(q.g1, q.h1) - reference.curvature0[0];
     m.kap[1] = dot3(q.g2, q.h2) - reference.curvature0[1];
     m.kap[2] = 0.5 * (dot3(q.g1, q.h2) + dot3(q.g2, q.h1)) - reference.curvature0[2];
+    if (q.transverse_chords > 0) {
+        // The tied strains across the bond (docs/formulation.md, "Strains across a bond"): from
+        // each chord's own stretch and turn, which bending without stretching leaves at zero
+        // and a circle's arc measures to (k L)^2 / 12.
+        T stretch = T{}, turn = T{};
+        for (int c = 0; c < q.transverse_chords; ++c) {
+            const T& beta = reference.chord_coefficient[c];
+            stretch +=
+                beta * (dot3(q.transverse[c], q.transverse[c]) - reference.chord_reference[c]);
+            turn += beta * (dot3(q.transverse[c], q.transverse_turn[c]) -
+                            reference.chord_curvature_reference[c]);
+        }
+        m.eps[1] = stretch - reference.chord_tie[0] * m.eps[0] - reference.chord_tie[1] * m.eps[2];
+        m.kap[1] =
+            2.0 * turn - reference.chord_tie[0] * m.kap[0] - reference.chord_tie[1] * m.kap[2];
+    }
     return m;
 }
 
 inline BasicSlaveReference<double> slave_reference(const Model& model, int s) {
-    return {&model.metric0[3 * s], &model.shear0[2 * s], &model.curvature0[3 * s],
-            model.bond_inverse_length[s]};
+    const int chord = model.chord_offset[s];
+    return {&model.metric0[3 * s],
+            &model.shear0[2 * s],
+            &model.curvature0[3 * s],
+            model.bond_inverse_length[s],
+            model.chord_coefficient.data() + chord,
+            model.chord_reference.data() + chord,
+            model.chord_curvature_reference.data() + chord,
+            &model.chord_tie[2 * s]};
 }
 
 inline SlaveMeasures measures(const Model& model, int s, const SlaveGradients& q,
@@ -228,6 +292,44 @@ inline void work_densities(const BasicResultants<T>& r, const BasicSlaveMeasures
     out[0] = scale * (r.n[0] * e.eps[0] + r.n[1] * e.eps[1] + 2 * r.n[2] * e.eps[2]);
     out[1] = scale * (r.q[0] * e.gam[0] + r.q[1] * e.gam[1]);
     out[2] = scale * (r.m[0] * e.kap[0] + r.m[1] * e.kap[1] + 2 * r.m[2] * e.kap[2]);
+}
+
+// With AcrossBond::chords, eps_22 and kap_22 depend on the state through the chords
+// and through p eps_11 + q eps_12 (p kap_11 + q kap_12), not through g2 . g2 (g2 . h2): the
+// resultants that multiply the gradients in write_slave_work() are then N_11 - p N_22, 0 and
+// N_12 - q N_22 / 2 (the same for M), and the chords carry the rest (write_chord_work()).
+template <class T>
+inline BasicResultants<T> gradient_resultants(const BasicResultants<T>& r,
+                                              const BasicSlaveGradients<T>& q,
+                                              const BasicSlaveReference<T>& reference) {
+    if (q.transverse_chords == 0) return r;
+    BasicResultants<T> path = r;
+    path.n[0] = r.n[0] - reference.chord_tie[0] * r.n[1];
+    path.n[1] = T{};
+    path.n[2] = r.n[2] - 0.5 * reference.chord_tie[1] * r.n[1];
+    path.m[0] = r.m[0] - reference.chord_tie[0] * r.m[1];
+    path.m[1] = T{};
+    path.m[2] = r.m[2] - 0.5 * reference.chord_tie[1] * r.m[1];
+    return path;
+}
+
+// Per transverse chord (chord_work_size values): a_s dW/dc_k = 2 a_s beta_k (N_22 c_k +
+// M_22 t_k) and a_s dW/dt_k = 2 a_s beta_k M_22 c_k, which the gather adds at the chord's
+// other master and subtracts at its bond end (forces and director forces).
+constexpr int chord_work_size = 6;
+template <class T, class Scalar>
+inline void write_chord_work(const Scalar& area, const BasicResultants<T>& r,
+                             const BasicSlaveGradients<T>& q,
+                             const BasicSlaveReference<T>& reference, T* out) {
+    for (int c = 0; c < q.transverse_chords; ++c) {
+        const T scale = 2.0 * area * reference.chord_coefficient[c];
+        const T pull = scale * r.n[1], bend = scale * r.m[1];
+        for (int k = 0; k < 3; ++k) {
+            out[chord_work_size * c + k] =
+                pull * q.transverse[c][k] + bend * q.transverse_turn[c][k];
+            out[chord_work_size * c + 3 + k] = bend * q.transverse[c][k];
+        }
+    }
 }
 
 // Lanes pass by reference here and above: a 32-byte vector passed by value travels in a ymm
@@ -280,7 +382,8 @@ inline void write_slave_work(const Scalar& area, const BasicResultants<T>& r,
 // |sum_j d_j| / n falls (to 0.33 when cloth_hang broke down at 0.9 x the stable step, 0.15 at
 // 0.25 x) and the director stiffness, which normalizing ds divides by |sum_j d_j|^2, outgrows
 // the step. A transverse shear strain is what a Reissner-Mindlin shell pays for such a tilt,
-// so the unseen part pays it: the residual r_j = d_j - mean_k d_k - H X_j of the linear fit,
+// so the unseen part pays it: the residual r_j = d_j - mean_k d_k - F X_j of the linear
+// least-squares fit F (not H, whose bond-row weights would make the residual map oblique),
 // whose shear strains G^T r_j (relative to the reference ones) cost k_s G h a_s / n each, as
 // if the slave's area were shared by its n masters (a smaller share does not do: 0.1 of it
 // and cloth_hang still breaks down, at 0.2 s). For director fields linear over the stencil,
@@ -295,7 +398,7 @@ inline void hourglass_director(const Model& model, const BasicSlaveGradients<T>&
                                int e, T r[3]) {
     const double* X = &model.stencil_position[2 * e];
     for (int k = 0; k < 3; ++k)
-        r[k] = d[k] - q.director_mean[k] - X[0] * q.h1[k] - X[1] * q.h2[k];
+        r[k] = d[k] - q.director_mean[k] - X[0] * q.fit1[k] - X[1] * q.fit2[k];
 }
 
 // Adds slave s's hourglass energy to energy, a_s dW/dg_a to w[0..5] and, per stencil entry,
@@ -306,7 +409,13 @@ inline void add_director_hourglass(const Model& model, const BasicSlaveGradients
                                    const DirectorOf& director_of, int s, T& energy, T* w,
                                    T* entry_work, int entry_base = 0) {
     const int begin = model.stencil_offset[s], end = model.stencil_offset[s + 1];
-    const double c = model.shear_stiffness * model.slave_area[s] / (end - begin);
+    // k_s G h h^2 / (h^2 + L^2): the full shear when h > L, the bending scale 5 (1 - nu) D / L^2 of
+    // a tilt that varies over one bond when h << L, so that the second-order residual of smooth
+    // bending does not lock a thin plate (0.019 of the Kirchhoff deflection at L/h = 1e3 with the
+    // full shear, dx = L/20).
+    const double h_over_length = model.thickness * model.bond_inverse_length[s];
+    const double c = model.shear_stiffness * model.slave_area[s] / (end - begin) *
+                     (h_over_length * h_over_length / (h_over_length * h_over_length + 1.0));
     for (int e = begin; e < end; ++e) {
         T r[3];
         hourglass_director(model, q, director_of(e), e, r);

@@ -307,6 +307,60 @@ std::vector<Eigen::Vector2d> bond_row_weights(const std::vector<Eigen::Vector2d>
     return weights;
 }
 
+// The transverse chords of one quadrilateral slave (AcrossBond::chords, Model::chord_*): the
+// edges of the bond's faces from a bond end to another master. With e_k = (e1, e2) the unit
+// direction of chord k in the slave frame, its Green strain is e1^2 eps_11 + 2 e1 e2 eps_12 +
+// e2^2 eps_22 (and its turn c_k . t_k / |C_k|^2 the same form in kap); summed over the chords
+// and solved for eps_22, that gives beta_k = 1 / (2 |C_k|^2 sum_k e2^2), p = sum_k e1^2 /
+// sum_k e2^2, q = 2 sum_k e1 e2 / sum_k e2^2 (all 0 but beta on an orthogonal lattice).
+void add_transverse_chords(const ShellGeometry& g, const Bond& bond,
+                           const std::vector<StencilPoint>& points, const Eigen::Vector3d& t1,
+                           const Eigen::Vector3d& t2, Model& m) {
+    const int first = static_cast<int>(m.chord_coefficient.size());
+    const int entry0 = m.stencil_offset[m.stencil_offset.size() - 2];
+    const auto place_of = [&](int master) {
+        return static_cast<int>(
+            std::find_if(points.begin(), points.end(),
+                         [&](const StencilPoint& p) { return p.master == master; }) -
+            points.begin());
+    };
+    // (end, other) stencil places, in the order of the other master: on an interior lattice bond
+    // chord c then runs to place c + 2, which the kernel's lanes rely on.
+    std::vector<std::pair<int, int>> chords;
+    for (const int f : bond.faces) {
+        const int begin = g.face_offset[f], corners = g.face_offset[f + 1] - begin;
+        for (int c = 0; c < corners; ++c) {
+            const int u = g.face_vertex[begin + c], v = g.face_vertex[begin + (c + 1) % corners];
+            const bool u_end = u == bond.a || u == bond.b, v_end = v == bond.a || v == bond.b;
+            if (u_end == v_end) continue; // the bond itself, or an edge away from it
+            chords.emplace_back(place_of(u_end ? u : v), place_of(u_end ? v : u));
+        }
+    }
+    std::sort(chords.begin(), chords.end(),
+              [](const auto& x, const auto& y) { return x.second < y.second; });
+    double across = 0.0, along = 0.0, mixed = 0.0;
+    for (const auto& [end, other] : chords) {
+        const Eigen::Vector3d C = points[other].position - points[end].position;
+        const Eigen::Vector2d e = Eigen::Vector2d(t1.dot(C), t2.dot(C)).normalized();
+        const Eigen::Vector3d shift =
+            (points[other].position - Eigen::Vector3d(&g.position[3 * points[other].master])) -
+            (points[end].position - Eigen::Vector3d(&g.position[3 * points[end].master]));
+        m.chord_entry.insert(m.chord_entry.end(), {entry0 + end, entry0 + other});
+        m.chord_coefficient.push_back(0.5 / C.squaredNorm());
+        m.chord_reference.push_back(C.squaredNorm());
+        m.chord_curvature_reference.push_back(0.0); // set by the kernel's arithmetic
+        m.chord_shift.insert(m.chord_shift.end(), shift.data(), shift.data() + 3);
+        across += e[1] * e[1];
+        along += e[0] * e[0];
+        mixed += e[0] * e[1];
+    }
+    if (!(across > 0.0))
+        throw std::invalid_argument("geometry: a slave has no chord across its bond");
+    for (std::size_t k = first; k < m.chord_coefficient.size(); ++k)
+        m.chord_coefficient[k] /= across;
+    m.chord_tie.insert(m.chord_tie.end(), {along / across, 2.0 * mixed / across});
+}
+
 // The bond's faces as triangles of its stencil (edge_gradient.hpp), or none when a face is not
 // a triangle (the lattices' quadrilaterals keep the least-squares weights).
 std::vector<BondTriangle> bond_triangles(const ShellGeometry& g, const Bond& bond,
@@ -349,6 +403,7 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
     m.rotary_inertia_scaled = s.rotary_inertia_scaling;
     m.director_hourglass = s.director_hourglass;
     m.transverse_shear = s.transverse_shear;
+    m.across_bond = s.across_bond;
     m.shear_stabilization = m.bond_shear() ? s.shear_stabilization : 0.0;
     m.options.small_rotation_bound = s.small_rotation_bound;
 
@@ -403,6 +458,7 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
     const std::vector<Bond> bonds = collect_bonds(g, areas);
     m.slaves = static_cast<int>(bonds.size());
     m.stencil_offset.assign(1, 0);
+    m.chord_offset.assign(1, 0);
     m.slave_area.reserve(m.slaves);
     for (const Bond& bond : bonds) {
         const std::vector<StencilPoint> points = bond_stencil(g, bond);
@@ -430,9 +486,9 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
             throw std::invalid_argument("geometry: a slave stencil is collinear");
         // On triangles the edge-smoothed weights, which pass the patch test on any mesh.
         const std::vector<BondTriangle> triangles = bond_triangles(g, bond, points, areas);
-        const std::vector<Eigen::Vector2d> weights = triangles.empty()
-                                                         ? bond_row_weights(offsets)
-                                                         : edge_smoothed_weights(offsets, triangles);
+        const std::vector<Eigen::Vector2d> weights =
+            triangles.empty() ? bond_row_weights(offsets)
+                              : edge_smoothed_weights(offsets, triangles);
 
         Eigen::Matrix<double, 3, 2> G0 = Eigen::Matrix<double, 3, 2>::Zero(), H0 = G0, shift = G0;
         Eigen::Vector3d director_sum = Eigen::Vector3d::Zero();
@@ -442,8 +498,12 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
             const Eigen::Vector3d D(&m.reference_director[3 * master]);
             m.stencil_master.push_back(master);
             m.stencil_weight.insert(m.stencil_weight.end(), {B[0], B[1]});
-            if (s.director_hourglass)
+            if (s.director_hourglass) {
+                const Eigen::Vector2d least_squares = A.inverse() * offsets[j];
                 m.stencil_position.insert(m.stencil_position.end(), {offsets[j][0], offsets[j][1]});
+                m.hourglass_weight.insert(m.hourglass_weight.end(),
+                                          {least_squares[0], least_squares[1]});
+            }
             G0 += points[j].position * B.transpose();
             H0 += D * B.transpose();
             shift +=
@@ -472,6 +532,11 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
         m.shear0.insert(m.shear0.end(), {shear[0], shear[1]});
         m.curvature0.insert(m.curvature0.end(), {GH(0, 0), GH(1, 1), 0.5 * (GH(0, 1) + GH(1, 0))});
         m.slave_tangent.insert(m.slave_tangent.end(), {t1[0], t1[1], t1[2], t2[0], t2[1], t2[2]});
+        if (m.across_bond == AcrossBond::chords && triangles.empty())
+            add_transverse_chords(g, bond, points, t1, t2, m);
+        else
+            m.chord_tie.insert(m.chord_tie.end(), {0.0, 0.0});
+        m.chord_offset.push_back(static_cast<int>(m.chord_coefficient.size()));
     }
 
     const int entries = static_cast<int>(m.stencil_master.size());
@@ -506,10 +571,41 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
         m.gather_shear[2 * k] = m.entry_shear[2 * m.gather_entry[k]];
         m.gather_shear[2 * k + 1] = m.entry_shear[2 * m.gather_entry[k] + 1];
     }
+    // The gather's chord lists, in chord order per master (a fixed order, as above).
+    const int chords = static_cast<int>(m.chord_coefficient.size());
+    m.chord_gather_offset.assign(n + 1, 0);
+    for (int k = 0; k < 2 * chords; ++k)
+        ++m.chord_gather_offset[m.stencil_master[m.chord_entry[k]] + 1];
+    for (int i = 0; i < n; ++i)
+        m.chord_gather_offset[i + 1] += m.chord_gather_offset[i];
+    m.chord_gather_chord.resize(2 * chords);
+    m.chord_gather_sign.resize(2 * chords);
+    {
+        std::vector<int> fill(m.chord_gather_offset.begin(), m.chord_gather_offset.end() - 1);
+        for (int k = 0; k < 2 * chords; ++k) {
+            const int at = fill[m.stencil_master[m.chord_entry[k]]]++;
+            m.chord_gather_chord[at] = k / 2;
+            m.chord_gather_sign[at] = k % 2 == 0 ? -1.0 : 1.0;
+        }
+    }
+    // Interior slaves: an interior bond's 6 masters and, with the tied strain, its 4 chords.
+    // Interior slaves: an interior bond's 6 masters and, with the chord strains, its 4 chords,
+    // chord c from end 0 or 1 to place c + 2 (add_transverse_chords()).
+    const bool tied = m.across_bond == AcrossBond::chords;
+    const auto interior = [&](int s_index) {
+        const int begin = m.stencil_offset[s_index], chord = m.chord_offset[s_index];
+        if (m.stencil_offset[s_index + 1] - begin != 6) return false;
+        if (m.chord_offset[s_index + 1] - chord != (tied ? 4 : 0)) return false;
+        for (int c = 0; c < m.chord_offset[s_index + 1] - chord; ++c)
+            if (m.chord_entry[2 * (chord + c) + 1] != begin + c + 2 ||
+                m.chord_entry[2 * (chord + c)] > begin + 1)
+                return false;
+        return true;
+    };
     for (int s_index = 0; s_index < m.slaves; ++s_index)
-        (m.stencil_offset[s_index + 1] - m.stencil_offset[s_index] == 6 ? m.interior_slaves
-                                                                        : m.other_slaves)
-            .push_back(s_index);
+        (interior(s_index) ? m.interior_slaves : m.other_slaves).push_back(s_index);
+    m.chord_shifted = std::any_of(m.chord_shift.begin(), m.chord_shift.end(),
+                                  [](double shift) { return shift != 0.0; });
 
     for (int f = 0; f < g.faces(); ++f) {
         const int first = g.face_offset[f];
@@ -517,6 +613,18 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
             m.surface_triangles.insert(
                 m.surface_triangles.end(),
                 {g.face_vertex[first], g.face_vertex[c], g.face_vertex[c + 1]});
+    }
+    // The reference chord lengths by the kernel's own arithmetic, so a shell at rest is free of
+    // membrane strain to the bit.
+    for (int s_index = 0; s_index < m.slaves; ++s_index) {
+        const kernel::SlaveGradients q =
+            kernel::gradients(m, m.reference_position, m.reference_director, s_index);
+        for (int k = m.chord_offset[s_index]; k < m.chord_offset[s_index + 1]; ++k) {
+            const double* c = q.transverse[k - m.chord_offset[s_index]];
+            m.chord_reference[k] = kernel::dot3(c, c);
+            m.chord_curvature_reference[k] =
+                kernel::dot3(c, q.transverse_turn[k - m.chord_offset[s_index]]);
+        }
     }
     if (m.bond_shear()) {
         // The reference bond shear by the kernel's own arithmetic, so a shell at rest is free

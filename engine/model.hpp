@@ -21,6 +21,13 @@ enum class Support : unsigned char { free, pin, clamp };
 // components G^T d_s from the whole stencil (the seed's, which locks when h << dx; kept for
 // comparison).
 enum class TransverseShear { bond, stencil };
+// The strains across a slave's bond (docs/formulation.md, "Strains across a bond"): `chords`
+// takes the membrane strain and the curvature across a quadrilateral slave's bond from the
+// stretch and turn of the chords between the bond's ends and their neighbours, so that a curved
+// shell bends without stretching (no membrane locking) and a circle is measured to (k L)^2 / 12;
+// `stencil` takes them from the stencil's gradients (kept for comparison). Along the bond both
+// use the bond's own chord and directors.
+enum class AcrossBond { chords, stencil };
 
 struct Material {
     double young = 0.0;   // Pa
@@ -38,6 +45,7 @@ struct ModelSettings {
     // director_hourglass): needed when h < dx, where bending alone leaves it nearly free.
     bool director_hourglass = false;
     TransverseShear transverse_shear = TransverseShear::bond;
+    AcrossBond across_bond = AcrossBond::chords;
     // alpha of the bond shear's stiffness k_s G h h^2 / (h^2 + alpha L^2) (L the bond length;
     // docs/formulation.md, "Transverse shear"): 0 is the plain Reissner-Mindlin shear.
     double shear_stabilization = 0.01;
@@ -70,6 +78,7 @@ struct Model {
     bool director_hourglass = false;
     TransverseShear transverse_shear = TransverseShear::bond;
     bool bond_shear() const { return transverse_shear == TransverseShear::bond; }
+    AcrossBond across_bond = AcrossBond::chords;
     double shear_stabilization = 0.0;
     StepOptions options;
 
@@ -104,12 +113,31 @@ struct Model {
     // How the shear's terms of a slave act on a stencil entry: the sign of its chord term (-1
     // at bond end a, +1 at b, else 0) and the weight of its director term (1 at the bond's
     // ends for the bond shear, 1 everywhere for the stencil shear, else 0).
-    std::vector<double> entry_shear;   // 2 per stencil entry
-    std::vector<double> curvature0;    // 3 per slave: sym(G0^T H0) as (11, 22, 12)
-    std::vector<double> slave_tangent; // 6 per slave: reference frame t1, t2 of the slave
+    std::vector<double> entry_shear; // 2 per stencil entry
+    std::vector<double> curvature0;  // 3 per slave: sym(G0^T H0) as (11, 22, 12)
+    // The transverse chords of AcrossBond::chords (none on triangle stencils or with
+    // `stencil`): per slave up to 4, the face edges from a bond end to another stencil master,
+    // in CSR form. eps_22 = sum_k beta_k (|c_k|^2 - |C_k|^2) - p eps_11 - q eps_12 and
+    // kap_22 = 2 sum_k beta_k (c_k . t_k - C_k . T_k) - p kap_11 - q kap_12 (kernel::measures),
+    // with c_k = r_other - r_end (+ periodic shift) and t_k = d_other - d_end.
+    std::vector<int> chord_offset;         // slaves + 1
+    std::vector<int> chord_entry;          // 2 per chord: stencil entries of its end, other
+    std::vector<double> chord_coefficient; // 1 per chord: beta_k
+    std::vector<double> chord_reference;   // 1 per chord: |C_k|^2, by the kernel's arithmetic
+    std::vector<double> chord_curvature_reference; // 1 per chord: C_k . T_k, the same way
+    std::vector<double> chord_shift;               // 3 per chord: periodic image shift of c_k
+    bool chord_shifted = false;                    // some chord_shift is not zero (periodic seams)
+    std::vector<double> chord_tie;                 // 2 per slave: p, q
+    // Master -> chord lists for the gather: the chord and the sign its force takes there (+1
+    // at the other master, -1 at the bond end).
+    std::vector<int> chord_gather_offset;  // masters + 1
+    std::vector<int> chord_gather_chord;   // per gather item
+    std::vector<double> chord_gather_sign; // per gather item
+    std::vector<double> slave_tangent;     // 6 per slave: reference frame t1, t2 of the slave
     // Only with director_hourglass: X_j, the stencil offsets from their centroid in the slave
     // frame, and the reference hourglass shear strains (kernel::director_hourglass).
     std::vector<double> stencil_position; // 2 per entry
+    std::vector<double> hourglass_weight; // 2 per entry: A^-1 X_j, the least-squares weights
     std::vector<double> hourglass_shear0; // 2 per entry
 
     // Master -> stencil-entry lists, so forces are gathered in a fixed order (no atomics,

@@ -30,15 +30,28 @@ T slave_energy_gradient(const Model& model, int s, const T* r, const T* d, T* dr
     const T reference_values[8] = {T(metric0[0]),    T(metric0[1]),   T(metric0[2]),
                                    T(shear0[0]),     T(shear0[1]),    T(curvature0[0]),
                                    T(curvature0[1]), T(curvature0[2])};
-    const BasicSlaveReference<T> reference{reference_values, reference_values + 3,
-                                           reference_values + 5, T(model.bond_inverse_length[s])};
+    const int chord_begin = model.chord_offset[s];
+    T chord_coefficient[max_transverse_chords], chord_reference[max_transverse_chords],
+        chord_curvature_reference[max_transverse_chords];
+    for (int c = 0; c < q.transverse_chords; ++c) {
+        chord_coefficient[c] = T(model.chord_coefficient[chord_begin + c]);
+        chord_reference[c] = T(model.chord_reference[chord_begin + c]);
+        chord_curvature_reference[c] = T(model.chord_curvature_reference[chord_begin + c]);
+    }
+    const T chord_tie[2] = {T(model.chord_tie[2 * s]), T(model.chord_tie[2 * s + 1])};
+    const BasicSlaveReference<T> reference{
+        reference_values,          reference_values + 3,
+        reference_values + 5,      T(model.bond_inverse_length[s]),
+        chord_coefficient,         chord_reference,
+        chord_curvature_reference, chord_tie};
     const BasicSlaveMeasures<T> m = measures(q, ds, reference, model.bond_shear());
     const BasicResultants<T> resultants = elastic_resultants(model, m, model.shear_weight[s]);
     const double area = model.slave_area[s];
-    T energy[3], w[slave_work_size];
+    T energy[3], w[slave_work_size], chord_work[chord_work_size * max_transverse_chords];
     work_densities(resultants, m, 0.5 * area, energy);
-    write_slave_work(area, resultants, q, ds, length, model.bond_inverse_length[s],
-                     model.bond_shear(), w);
+    write_slave_work(area, gradient_resultants(resultants, q, reference), q, ds, length,
+                     model.bond_inverse_length[s], model.bond_shear(), w);
+    write_chord_work(area, resultants, q, reference, chord_work);
     const int entries = end - begin;
     for (int k = 0; k < 3 * entries; ++k)
         dd[k] = T{};
@@ -52,6 +65,18 @@ T slave_energy_gradient(const Model& model, int s, const T* r, const T* d, T* dr
         for (int c = 0; c < 3; ++c) {
             dr[3 * place + c] = b1 * w[c] + b2 * w[3 + c] + chord * w[15 + c];
             dd[3 * place + c] += b1 * w[6 + c] + b2 * w[9 + c] + director * w[12 + c];
+        }
+    }
+    for (int c = 0; c < q.transverse_chords; ++c) {
+        const int chord = chord_begin + c;
+        const int end_place = model.chord_entry[2 * chord] - begin;
+        const int other_place = model.chord_entry[2 * chord + 1] - begin;
+        const T* work = &chord_work[chord_work_size * c];
+        for (int k = 0; k < 3; ++k) {
+            dr[3 * other_place + k] += work[k];
+            dr[3 * end_place + k] -= work[k];
+            dd[3 * other_place + k] += work[3 + k];
+            dd[3 * end_place + k] -= work[3 + k];
         }
     }
     return energy[0] + energy[1] + energy[2];

@@ -33,6 +33,7 @@ State make_rest_state(const Model& model) {
     }
     state.slave_energy.assign(3 * model.slaves, 0.0);
     state.slave_work.assign(kernel::slave_work_size * model.slaves, 0.0);
+    state.chord_work.assign(kernel::chord_work_size * model.chord_coefficient.size(), 0.0);
     if (model.director_hourglass)
         state.entry_director_work.assign(3 * model.stencil_master.size(), 0.0);
     allocate_contact_buffers(model, state);

@@ -30,6 +30,7 @@ struct State {
     double viscous_work = 0.0;        // J, sum of slave_dissipation of the last step
     std::vector<double> slave_energy; // 3 per slave: membrane, shear, bending (J)
     std::vector<double> slave_work;   // kernel::slave_work_size per slave (kernel.hpp)
+    std::vector<double> chord_work;   // kernel::chord_work_size per transverse chord
     // Only with director_hourglass: its dU/dd_j per stencil entry (3 each), gathered per master.
     std::vector<double> entry_director_work;
 

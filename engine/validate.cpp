@@ -140,12 +140,34 @@ void check_model(const Model& m, Checker& c) {
         c.size(*values, name, static_cast<std::size_t>(per), slaves, "slave");
         c.finite(*values, name);
     }
+    const long long chords = static_cast<long long>(m.chord_coefficient.size());
+    c.offsets(m.chord_offset, "model.chord_offset", slaves, "slave", m.chord_coefficient.size());
+    c.size(m.chord_entry, "model.chord_entry", 2, chords, "chord");
+    c.indices(m.chord_entry, "model.chord_entry", static_cast<long long>(entries), "stencil entry");
+    for (const auto& [values, name, per] :
+         {std::tuple{&m.chord_coefficient, "model.chord_coefficient", 1},
+          {&m.chord_reference, "model.chord_reference", 1},
+          {&m.chord_curvature_reference, "model.chord_curvature_reference", 1},
+          {&m.chord_shift, "model.chord_shift", 3}}) {
+        c.size(*values, name, static_cast<std::size_t>(per), chords, "chord");
+        c.finite(*values, name);
+    }
+    c.size(m.chord_tie, "model.chord_tie", 2, slaves, "slave");
+    c.finite(m.chord_tie, "model.chord_tie");
+    c.offsets(m.chord_gather_offset, "model.chord_gather_offset", masters, "master",
+              m.chord_entry.size());
+    c.indices(m.chord_gather_chord, "model.chord_gather_chord", chords, "chord");
+    c.size(m.chord_gather_sign, "model.chord_gather_sign", 1,
+           static_cast<long long>(m.chord_gather_chord.size()), "chord gather item");
     if (m.director_hourglass) {
         c.size(m.stencil_position, "model.stencil_position", 2, static_cast<long long>(entries),
                "stencil entry");
         c.size(m.hourglass_shear0, "model.hourglass_shear0", 2, static_cast<long long>(entries),
                "stencil entry");
+        c.size(m.hourglass_weight, "model.hourglass_weight", 2, static_cast<long long>(entries),
+               "stencil entry");
         c.finite(m.stencil_position, "model.stencil_position");
+        c.finite(m.hourglass_weight, "model.hourglass_weight");
         c.finite(m.hourglass_shear0, "model.hourglass_shear0");
     }
 
@@ -229,6 +251,9 @@ void check_state(const Model& m, const State& s, Checker& c) {
     c.size(s.slave_work, "state.slave_work", kernel::slave_work_size, slaves, "slave");
     c.finite(s.slave_energy, "state.slave_energy");
     c.finite(s.slave_work, "state.slave_work");
+    c.size(s.chord_work, "state.chord_work", kernel::chord_work_size,
+           static_cast<long long>(m.chord_coefficient.size()), "chord");
+    c.finite(s.chord_work, "state.chord_work");
     c.finite(s.external_work, "state.external_work");
     c.finite(s.dissipated, "state.dissipated");
     if (m.contact.active()) {

@@ -41,11 +41,11 @@ TEST_CASE("cantilever half period and first peak match the converged model",
     }
 }
 
-TEST_CASE("cantilever stable step is 1.17 dx/c", "[cantilever][validation]") {
+TEST_CASE("cantilever stable step is 1.06 dx/c", "[cantilever][validation]") {
     const Json summary = run_cantilever({"shell.spacing=0.5", "scene.duration=0.5"});
     const double wave_speed = std::sqrt(1.0e6 / (1000.0 * (1 - 0.4 * 0.4)));
     CHECK(summary["dt_stable"].number / (summary["spacing"].number / wave_speed) ==
-          Approx(1.17).epsilon(0.05));
+          Approx(1.06).epsilon(0.05));
     CHECK(summary["dt"].number == Approx(0.9 * summary["dt_stable"].number));
 }
 

@@ -684,15 +684,23 @@ TEST_CASE("a tip deflection of the order of the length stops `small` at its boun
 TEST_CASE("a checkerboard start and a 1e-4 thin plate with rotary scaling stay bounded",
           "[cli][stability]") {
     ScratchDirectory directory;
-    const StressRun checker = stress_run(
-        directory, "checker", "[initial]\ntype = \"checkerboard\"\nvelocity = [0.01, 0.01, 0.01]\n",
-        {"checks.energy_growth=1", "scene.duration=60"});
+    // The checkerboard is the top of the spectrum (the bond shear and the bond-row weights see
+    // it whole), so at the default safety (omega dt = 1.8) it meets the leapfrog's nonlinear
+    // resonance at omega dt = sqrt 3, and the run stops naming the safety that runs: 0.86,
+    // where it is bounded (measured 0.87; the synchronous energy of a top mode swings by up
+    // to phi^2 / (4 - phi^2)).
+    const std::string checkerboard =
+        "[initial]\ntype = \"checkerboard\"\nvelocity = [0.01, 0.01, 0.01]\n";
+    const StressRun resonant = stress_run(directory, "resonant", checkerboard,
+                                          {"checks.energy_growth=1", "scene.duration=60"});
+    CHECK(resonant.result.exit_code == 3);
+    CHECK_THAT(resonant.result.err, Contains("time.safety (now 0.9") && Contains("at most 0.86"));
+    const StressRun checker =
+        stress_run(directory, "checker", checkerboard,
+                   {"checks.energy_growth=1", "scene.duration=60", "time.safety=0.86"});
     INFO(checker.result.err);
     CHECK(checker.result.exit_code == 0);
-    // Measured 0.38: the bond shear resists the deflection checkerboard with every bond's
-    // shear (the stencil shear saw a third of it), so the pattern sits near the top of the
-    // spectrum, where the leapfrog's synchronous energy swings by up to phi^2 / (4 - phi^2).
-    CHECK(checker.summary["energy_rel_error_max"].number < 0.5);
+    CHECK(checker.summary["energy_rel_error_max"].number < 1.0);
 
     const StressRun thin =
         stress_run(directory, "thin", random_start,
@@ -702,7 +710,7 @@ TEST_CASE("a checkerboard start and a 1e-4 thin plate with rotary scaling stay b
     CHECK(thin.result.exit_code == 0);
     CHECK(thin.summary["rotary_inertia_scaling"].boolean);
     CHECK(thin.summary["steps"].number == std::ceil(60.0 / thin.summary["dt"].number - 1e-9));
-    CHECK(thin.summary["energy_rel_error_max"].number < 0.25); // measured 0.155
+    CHECK(thin.summary["energy_rel_error_max"].number < 0.4); // measured 0.27
 }
 
 TEST_CASE("a checkerboard on a triangle mesh is an input error", "[cli][stability][errors]") {

@@ -90,9 +90,9 @@ State run_scene(const DeterminismScene& spec) {
 
 const DeterminismScene scenes[] = {
     // Small rotations, a clamp, the bare kernel in one parallel region.
-    {"cantilever.toml", {}, 200, 0x8fba401ac95106f5ULL},
+    {"cantilever.toml", {}, 200, 0x8ef44f2b75d74b19ULL},
     // Finite rotations, no supports, rotary inertia scaling, a random start.
-    {"free_plate.toml", {}, 400, 0x61549da80a82c172ULL},
+    {"free_plate.toml", {}, 400, 0x9b727b0210310f97ULL},
     // Finite rotations, gravity, mass and strain-rate damping, friction and self-contact: the
     // sheet falls on a rod (the sphere made a cylinder) and its two halves swing into each
     // other under it (at step ~600) before they reach the ground.
@@ -100,11 +100,11 @@ const DeterminismScene scenes[] = {
      {"shell.spacing=0.0625", "obstacle[0].type=cylinder", "obstacle[0].center=[0, 0, 0.6]",
       "obstacle[0].axis=[0, 1, 0]", "obstacle[0].radius=0.03", "obstacle[0].length=2"},
      700,
-     0xae335b7fa660b453ULL},
+     0x58891e0e1bcdb025ULL},
     // A cylindrical shell: gravity, two diaphragms (partial supports), damping from t = 0.
-    {"curved_roof.toml", {"shell.spacing=2.5", "damping.start=0"}, 300, 0xb15468b555f8846dULL},
+    {"curved_roof.toml", {"shell.spacing=2.5", "damping.start=0"}, 300, 0x699418d23f997903ULL},
     // A hemisphere with a clamped opening and a ramped point load on a box of masters.
-    {"hemisphere_ring.toml", {"shell.spacing=0.2"}, 300, 0x2e5116558008d5e8ULL},
+    {"hemisphere_ring.toml", {"shell.spacing=0.2"}, 300, 0xdfa550a178248ddcULL},
 };
 
 } // namespace

@@ -202,19 +202,23 @@ TEST_CASE("the director checkerboard costs shear energy only with hourglass cont
           "[forces][hourglass]") {
     // Every bond-midpoint stencil sums the checkerboard to cos(phi) D: without the control it
     // has no shear strain anywhere and only bending, ~h^3, resists it. With it, it costs shear
-    // energy close to a Reissner-Mindlin shell's for a tilt phi, k_s G h sin(phi)^2 / 2 per
-    // area (the share of the pattern that is linear over a stencil stays with bending).
+    // energy of the order of a Reissner-Mindlin shell's for a tilt phi, k_s G h sin(phi)^2 / 2
+    // per area, times the control's h^2 / (h^2 + L^2) (the share of the pattern that is linear
+    // over a stencil stays with bending).
     const double phi = 0.2;
     const Model bare = plate_model(thin_plate(false));
     const Model controlled = plate_model(thin_plate(true));
-    const double tilt_energy =
+    const double shear_tilt_energy =
         0.5 * bare.shear_stiffness * std::sin(phi) * std::sin(phi) * bare.total_area();
+    const double h_over_length = bare.thickness / bare.spacing;
+    const double tilt_energy =
+        shear_tilt_energy * h_over_length * h_over_length / (h_over_length * h_over_length + 1.0);
     const Energies without = energies(bare, checkerboard_state(bare, phi));
     const Energies with = energies(controlled, checkerboard_state(controlled, phi));
-    CHECK(without.shear < 1e-12 * tilt_energy);
-    CHECK(without.bending < 0.01 * tilt_energy);
-    CHECK(with.shear > 0.8 * tilt_energy); // measured: 0.92
-    CHECK(with.shear < tilt_energy);
+    CHECK(without.shear < 1e-12 * shear_tilt_energy);
+    CHECK(without.bending < 0.01 * shear_tilt_energy); // measured 0.006
+    CHECK(with.shear > 0.8 * tilt_energy);             // measured: 1.15
+    CHECK(with.shear < 1.3 * tilt_energy);
     CHECK(with.bending == Approx(without.bending).epsilon(1e-12));
     CHECK(with.membrane == Approx(without.membrane).margin(1e-30));
 }

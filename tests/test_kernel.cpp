@@ -14,17 +14,21 @@ using namespace hmps::test;
 
 namespace {
 
-// Energies (3) and work of slave s from the one-slave formulas.
+constexpr int most_chord_work = kernel::chord_work_size * kernel::max_transverse_chords;
+
+// Energies (3), work and chord work of slave s from the one-slave formulas.
 void one_slave(const Model& model, const State& state, int s, double energy[3],
-               double work[kernel::slave_work_size]) {
+               double work[kernel::slave_work_size], double chord_work[most_chord_work]) {
     const kernel::SlaveGradients q = kernel::gradients(model, state.position, state.director, s);
     double ds[3];
     const double length = kernel::slave_director(model, q, ds);
-    const kernel::SlaveMeasures m = kernel::measures(model, s, q, ds);
+    const kernel::BasicSlaveReference<double> reference = kernel::slave_reference(model, s);
+    const kernel::SlaveMeasures m = kernel::measures(q, ds, reference, model.bond_shear());
     const kernel::Resultants r = kernel::elastic_resultants(model, m, model.shear_weight[s]);
     kernel::work_densities(r, m, 0.5 * model.slave_area[s], energy);
-    kernel::write_slave_work(model.slave_area[s], r, q, ds, length, model.bond_inverse_length[s],
-                             model.bond_shear(), work);
+    kernel::write_slave_work(model.slave_area[s], kernel::gradient_resultants(r, q, reference), q,
+                             ds, length, model.bond_inverse_length[s], model.bond_shear(), work);
+    kernel::write_chord_work(model.slave_area[s], r, q, reference, chord_work);
 }
 
 Model cylinder_model() {
@@ -51,17 +55,64 @@ TEST_CASE("the slave pass gives every slave the bits of the one-slave formulas (
     for (const Model& model : models) {
         State state = perturbed_state(model, 11);
         kernel::slave_pass(model, state);
-        int interior = 0, differing = 0;
+        int interior = 0, differing = 0, chords = 0;
         for (int s = 0; s < model.slaves; ++s) {
             interior += model.stencil_offset[s + 1] - model.stencil_offset[s] == 6;
-            double energy[3], work[kernel::slave_work_size];
-            one_slave(model, state, s, energy, work);
-            differing +=
-                std::memcmp(energy, &state.slave_energy[3 * s], sizeof energy) != 0 ||
-                std::memcmp(work, &state.slave_work[kernel::slave_work_size * s], sizeof work) != 0;
+            double energy[3], work[kernel::slave_work_size], chord_work[most_chord_work];
+            one_slave(model, state, s, energy, work, chord_work);
+            const int chord = model.chord_offset[s];
+            const int slave_chords = model.chord_offset[s + 1] - chord;
+            chords += slave_chords;
+            differing += std::memcmp(energy, &state.slave_energy[3 * s], sizeof energy) != 0 ||
+                         std::memcmp(work, &state.slave_work[kernel::slave_work_size * s],
+                                     sizeof work) != 0 ||
+                         std::memcmp(chord_work, &state.chord_work[kernel::chord_work_size * chord],
+                                     sizeof(double) * kernel::chord_work_size * slave_chords) != 0;
         }
-        INFO("slaves " << model.slaves << ", interior " << interior);
+        INFO("slaves " << model.slaves << ", interior " << interior << ", chords " << chords);
         CHECK(interior > model.slaves / 2); // most blocks of four go through the lanes
+        CHECK(chords > 2 * model.slaves);   // most slaves tie their across-bond strains
         CHECK(differing == 0);
     }
+}
+
+TEST_CASE("a cylinder bent to another radius without stretching a chord stores no membrane "
+          "energy with the chord strains across the bonds",
+          "[kernel][locking]") {
+    // The masters of a cylindrical panel (R = 1) moved onto a circle of radius 0.8 with every
+    // circumferential chord keeping its length, the axial ones unchanged: a discrete bending
+    // without stretching. The chords' strains across the bonds see none of it; the stencil's
+    // gradient across a bond, the mean of two chords that now turn against each other, sees a
+    // compression that costs membrane energy (membrane locking, docs/formulation.md §4).
+    const ShellGeometry geometry = make_cylinder({1.0, 1.0, 1.5, 0.1});
+    ModelSettings settings;
+    settings.thickness = 0.02;
+    settings.material = {2.0e9, 0.3, 1000.0};
+    settings.rotations = Rotations::finite;
+    const Model chords = build_model(geometry, settings);
+    settings.across_bond = AcrossBond::stencil;
+    const Model stencil = build_model(geometry, settings);
+    const auto bent = [](const Model& model) {
+        const double radius = 0.8, cell = 1.5 / std::round(1.5 / 0.1);
+        const double bent_cell = 2 * std::asin(std::sin(cell / 2) / radius);
+        State state = make_rest_state(model);
+        for (int i = 0; i < model.masters; ++i) {
+            const double* X = &model.reference_position[3 * i];
+            const double phi = std::atan2(X[1], X[2]) * bent_cell / cell;
+            const double position[3] = {X[0], radius * std::sin(phi), radius * std::cos(phi)};
+            const double director[3] = {0.0, std::sin(phi), std::cos(phi)};
+            for (int k = 0; k < 3; ++k) {
+                state.position[3 * i + k] = position[k];
+                state.director[3 * i + k] = director[k];
+            }
+        }
+        finish_state_edit(model, state);
+        return energies(model, state);
+    };
+    const Energies with_chords = bent(chords), with_stencil = bent(stencil);
+    INFO("membrane / bending: chords " << with_chords.membrane / with_chords.bending << ", stencil "
+                                       << with_stencil.membrane / with_stencil.bending);
+    CHECK(with_chords.bending == Approx(with_stencil.bending).epsilon(0.05));
+    CHECK(with_chords.membrane < 1e-9 * with_chords.bending);
+    CHECK(with_stencil.membrane > 0.01 * with_stencil.bending);
 }

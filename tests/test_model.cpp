@@ -129,6 +129,29 @@ TEST_CASE("rotary-inertia scaling raises thin-shell inertia to rho A h dx^2/9", 
     CHECK(stable_time_step(scaled_small) == Approx(2.0 / omega_max).epsilon(0.05));
 }
 
+TEST_CASE("a lattice bond's slope along it comes from its two ends alone", "[model]") {
+    // docs/formulation.md §3: B = (-1/dx, 0), (1/dx, 0) at the ends and (0, +-1/(4 dx)) at
+    // the four other masters of an interior bond (equal least-squares weights would give
+    // every row a third of the slope).
+    const Model model = plate_model(PlateSpec{});
+    const double dx = 0.125;
+    int interior = 0;
+    for (int s = 0; s < model.slaves; ++s) {
+        const int begin = model.stencil_offset[s];
+        if (model.stencil_offset[s + 1] - begin != 6) continue;
+        ++interior;
+        CHECK(model.stencil_weight[2 * begin] == Approx(-1.0 / dx));
+        CHECK(model.stencil_weight[2 * begin + 2] == Approx(1.0 / dx));
+        for (int j = 0; j < 2; ++j)
+            CHECK(model.stencil_weight[2 * (begin + j) + 1] == Approx(0.0).margin(1e-12));
+        for (int j = 2; j < 6; ++j) {
+            CHECK(model.stencil_weight[2 * (begin + j)] == Approx(0.0).margin(1e-12));
+            CHECK(std::fabs(model.stencil_weight[2 * (begin + j) + 1]) == Approx(0.25 / dx));
+        }
+    }
+    CHECK(interior > model.slaves / 2);
+}
+
 TEST_CASE("invalid model settings are rejected with a reason", "[model]") {
     const ShellGeometry g = make_rectangle({1.0, 1.0, 0.25});
     ModelSettings settings;

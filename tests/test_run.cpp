@@ -428,9 +428,9 @@ angular_velocity = 0.1
     below.advance_steps(3000);
     CHECK(below.max_energy_error() < 1.0);
     Run above = run_with_safety(0.9);
-    CHECK_THROWS_WITH(above.advance_steps(3000), Contains("energy balance drifted") &&
-                                                     Contains("time.safety (now 0.9") &&
-                                                     Contains("at most 0.86"));
+    CHECK_THROWS_WITH(above.advance_steps(3000),
+                      (Contains("energy balance drifted") || Contains("the step is unstable")) &&
+                          Contains("time.safety (now 0.9") && Contains("at most 0.86"));
     CHECK(above.state().step < 500);
 }
 
