@@ -97,11 +97,13 @@ struct LinearisedSystem {
 double formula_time_step(const Model& model) {
     const double E = model.material.young, nu = model.material.poisson;
     const double rho = model.material.density, h = model.thickness;
-    // Membrane waves: measured dt_crit = 1.06-1.12 dx/c on the bond-midpoint stencil (1.06 on the
-    // thick nu = 0.4 cantilever, 1.12 on a thin nu = 0.3 plate; its bond-row weights see the
-    // in-plane checkerboard whole, the top of the membrane spectrum). Lanczos takes the rest.
+    // Membrane waves: an upper estimate, 1.17 dx/c; measured dt_crit = 1.06-1.12 dx/c on the
+    // bond-midpoint stencil (1.06 on the thick nu = 0.4 cantilever, 1.12 on a thin nu = 0.3
+    // plate; its bond-row weights see the in-plane checkerboard whole), where the Lanczos
+    // estimate below governs. A lower constant would cap thin sheets below their own limit
+    // (1.10 cut cloth_drape's step by 7.5 %).
     const double wave_speed = std::sqrt(E / (rho * (1.0 - nu * nu)));
-    const double membrane_limit = 1.10 * model.spacing / wave_speed;
+    const double membrane_limit = 1.17 * model.spacing / wave_speed;
     // Director rotation against transverse shear: omega^2 = k_s G h / (I per area), which is
     // 12 k_s G / (rho h^2) without rotary-inertia scaling. I/m = (I per area) / (rho h). The
     // bond shear's stabilization h^2 / (h^2 + alpha L^2) lowers it, least on the shortest bond.

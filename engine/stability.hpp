@@ -6,7 +6,7 @@
 
 namespace hmps {
 
-// docs/formulation.md §6: min(1.10 dx/c, 2/omega_rot) for the bond-midpoint lattice. It is up to
+// docs/formulation.md §6: min(1.17 dx/c, 2/omega_rot) for the bond-midpoint lattice. It is up to
 // 12 % too large where the two limits meet (h close to dx), so it is not used alone.
 double formula_time_step(const Model& model);
 

@@ -100,11 +100,11 @@ const DeterminismScene scenes[] = {
      {"shell.spacing=0.0625", "obstacle[0].type=cylinder", "obstacle[0].center=[0, 0, 0.6]",
       "obstacle[0].axis=[0, 1, 0]", "obstacle[0].radius=0.03", "obstacle[0].length=2"},
      700,
-     0x58891e0e1bcdb025ULL},
+     0x0ea306f620ad483cULL},
     // A cylindrical shell: gravity, two diaphragms (partial supports), damping from t = 0.
-    {"curved_roof.toml", {"shell.spacing=2.5", "damping.start=0"}, 300, 0x699418d23f997903ULL},
+    {"curved_roof.toml", {"shell.spacing=2.5", "damping.start=0"}, 300, 0xae0c432e0fdae797ULL},
     // A hemisphere with a clamped opening and a ramped point load on a box of masters.
-    {"hemisphere_ring.toml", {"shell.spacing=0.2"}, 300, 0xdfa550a178248ddcULL},
+    {"hemisphere_ring.toml", {"shell.spacing=0.2"}, 300, 0xa08ff8c67df96736ULL},
 };
 
 } // namespace
