@@ -484,6 +484,7 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
         // A degenerate (collinear) stencil cannot measure a surface gradient.
         if (A.determinant() < 1e-8 * A.trace() * A.trace())
             throw std::invalid_argument("geometry: a slave stencil is collinear");
+        const Eigen::Matrix2d A_inverse = A.inverse(); // the hourglass fit's least squares
         // On triangles the edge-smoothed weights, which pass the patch test on any mesh.
         const std::vector<BondTriangle> triangles = bond_triangles(g, bond, points, areas);
         const std::vector<Eigen::Vector2d> weights =
@@ -499,7 +500,7 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
             m.stencil_master.push_back(master);
             m.stencil_weight.insert(m.stencil_weight.end(), {B[0], B[1]});
             if (s.director_hourglass) {
-                const Eigen::Vector2d least_squares = A.inverse() * offsets[j];
+                const Eigen::Vector2d least_squares = A_inverse * offsets[j];
                 m.stencil_position.insert(m.stencil_position.end(), {offsets[j][0], offsets[j][1]});
                 m.hourglass_weight.insert(m.hourglass_weight.end(),
                                           {least_squares[0], least_squares[1]});

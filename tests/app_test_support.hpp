@@ -3,6 +3,7 @@
 #pragma once
 
 #include "app/errors.hpp"
+#include "app/timeseries.hpp"
 #include "engine/state.hpp"
 
 #include <catch2/catch.hpp>
@@ -121,6 +122,17 @@ struct CommandResult {
     int exit_code = -1;
     std::string out, err;
 };
+
+// The column of the timeseries, by name (fails the test when there is none).
+inline std::vector<double> column(const Timeseries& timeseries, const std::string& name) {
+    const auto found = std::find(timeseries.columns.begin(), timeseries.columns.end(), name);
+    REQUIRE(found != timeseries.columns.end());
+    const std::size_t c = static_cast<std::size_t>(found - timeseries.columns.begin());
+    std::vector<double> values;
+    for (std::size_t r = 0; r < timeseries.rows(); ++r)
+        values.push_back(timeseries.row(r)[c]);
+    return values;
+}
 
 // The one-line InputError message (naming what is allowed) that load(path) throws for the
 // scene text, written to a scratch file.

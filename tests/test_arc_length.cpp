@@ -40,16 +40,6 @@ constexpr double lowest_load = 518.7; // N = 0.1729 x 3000
 // The coarse quarter model the tests solve: 9 x 9 masters (spacing 254 / 8), h / dx = 0.4.
 const std::vector<std::string> coarse = {"shell.spacing=31.75", "static.arc_length=0.1"};
 
-std::vector<double> column(const Timeseries& timeseries, const std::string& name) {
-    const auto found = std::find(timeseries.columns.begin(), timeseries.columns.end(), name);
-    REQUIRE(found != timeseries.columns.end());
-    const std::size_t c = static_cast<std::size_t>(found - timeseries.columns.begin());
-    std::vector<double> values;
-    for (std::size_t r = 0; r < timeseries.rows(); ++r)
-        values.push_back(timeseries.row(r)[c]);
-    return values;
-}
-
 // The InputError's message of loading the scene text with the overrides.
 std::string input_error(const std::string& text, const std::vector<std::string>& overrides) {
     return scene_input_error(text, [&](const std::string& path) { load_scene(path, overrides); });

@@ -17,17 +17,6 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-// The column of the timeseries, by name (fails the test when there is none).
-std::vector<double> column(const Timeseries& timeseries, const std::string& name) {
-    const auto found = std::find(timeseries.columns.begin(), timeseries.columns.end(), name);
-    REQUIRE(found != timeseries.columns.end());
-    const std::size_t c = static_cast<std::size_t>(found - timeseries.columns.begin());
-    std::vector<double> values;
-    for (std::size_t r = 0; r < timeseries.rows(); ++r)
-        values.push_back(timeseries.row(r)[c]);
-    return values;
-}
-
 // The beam scene with overrides, solved statically in a session.
 struct SolvedBeam {
     ScratchDirectory directory;
