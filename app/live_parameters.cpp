@@ -69,6 +69,8 @@ StepLimits apply_live_keys(const Scene& next, double end_time, double dt_elastic
             state.previous_position = state.position;
             state.previous_director = state.director;
             state.slave_dissipation.assign(model.slaves, 0.0);
+            state.previous_strain.assign(strain_measures * model.slaves, 0.0);
+            state.previous_strain_valid = false;
         }
         for (std::size_t k = 0; k < next.loads.size(); ++k) {
             Load& load = model.loads[k];
@@ -109,6 +111,7 @@ StepLimits rebuild_keep_state(const Scene& next, double end_time, Run& run) {
     if (!state.previous_position.empty()) {
         state.previous_position = state.position;
         state.previous_director = state.director;
+        state.previous_strain_valid = false;
     }
     compute_forces(setup.model, state);
     const Energies before = energies(old_model, old);

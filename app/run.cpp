@@ -217,9 +217,10 @@ template <class StateRef, class Visit> void visit_state_arrays(StateRef& state, 
     visit("state.previous_position", state.previous_position);
     visit("state.previous_director", state.previous_director);
     visit("state.slave_dissipation", state.slave_dissipation);
+    // Not state.previous_strain: a restored state has previous_strain_valid false, and the
+    // first viscous pass takes the same bits from previous_position.
     visit("state.slave_energy", state.slave_energy);
     visit("state.slave_work", state.slave_work);
-    visit("state.chord_work", state.chord_work);
     visit("state.entry_director_work", state.entry_director_work);
     visit("state.contact_energy", state.contact_energy);
     visit("state.contact_normal_force", state.contact_normal_force);

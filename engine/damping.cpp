@@ -45,11 +45,25 @@ void damp_velocities(const Model& model, State& state, double dt) {
 }
 
 void remember_configuration(State& state) {
+    if (state.previous_strain_valid && state.position == state.previous_position &&
+        state.director == state.previous_director)
+        return;
     std::copy(state.position.begin(), state.position.end(), state.previous_position.begin());
     std::copy(state.director.begin(), state.director.end(), state.previous_director.begin());
+    state.previous_strain_valid = false;
 }
 
 namespace {
+
+// A slave's measures as State::previous_strain holds them (strain_measures values).
+void store_measures(const kernel::SlaveMeasures& m, double* out) {
+    for (int k = 0; k < 3; ++k) {
+        out[k] = m.eps[k];
+        out[5 + k] = m.kap[k];
+    }
+    for (int k = 0; k < 2; ++k)
+        out[3 + k] = m.gam[k];
+}
 
 // Elastic and viscous work of slave s, whose stencil has size masters (0: any number), so
 // the gradients unroll for the lattice's 6 and 4 as in the slave pass.
@@ -57,22 +71,27 @@ template <int size>
 void viscous_slave(const Model& model, State& state, int s, double viscous_factor) {
     const kernel::SlaveGradients q =
         kernel::gradients<size>(model, state.position, state.director, s);
-    const kernel::SlaveGradients start =
-        kernel::gradients<size>(model, state.previous_position, state.previous_director, s);
-    double ds[3], ds_start[3];
+    double ds[3];
     const double length = kernel::slave_director(model, q, ds);
-    kernel::slave_director(model, start, ds_start);
     const kernel::SlaveMeasures m = kernel::measures(model, s, q, ds);
-    const kernel::SlaveMeasures m_start = kernel::measures(model, s, start, ds_start);
     // Strain increments of the step; differences of the objective measures, so a rigid
     // step gives zero to round-off.
+    double* strain = &state.previous_strain[strain_measures * s];
+    if (!state.previous_strain_valid) {
+        const kernel::SlaveGradients start =
+            kernel::gradients<size>(model, state.previous_position, state.previous_director, s);
+        double ds_start[3];
+        kernel::slave_director(model, start, ds_start);
+        store_measures(kernel::measures(model, s, start, ds_start), strain);
+    }
     kernel::SlaveMeasures increment;
     for (int k = 0; k < 3; ++k) {
-        increment.eps[k] = m.eps[k] - m_start.eps[k];
-        increment.kap[k] = m.kap[k] - m_start.kap[k];
+        increment.eps[k] = m.eps[k] - strain[k];
+        increment.kap[k] = m.kap[k] - strain[5 + k];
     }
     for (int k = 0; k < 2; ++k)
-        increment.gam[k] = m.gam[k] - m_start.gam[k];
+        increment.gam[k] = m.gam[k] - strain[3 + k];
+    store_measures(m, strain);
 
     const double area = model.slave_area[s];
     const double shear_weight = model.shear_weight[s];
@@ -93,8 +112,7 @@ void viscous_slave(const Model& model, State& state, int s, double viscous_facto
     const kernel::BasicSlaveReference<double> reference = kernel::slave_reference(model, s);
     kernel::write_slave_work(area, kernel::gradient_resultants(r, q, reference), q, ds, length,
                              model.bond_inverse_length[s], model.bond_shear(), slave_work);
-    kernel::write_chord_work(area, r, q, reference,
-                             &state.chord_work[kernel::chord_work_size * model.chord_offset[s]]);
+    kernel::write_chord_resultants(area, r, q, slave_work);
     if (model.director_hourglass)
         kernel::add_director_hourglass(model, q, state.director, s, state.slave_energy[3 * s + 1],
                                        slave_work, state.entry_director_work.data());
@@ -117,6 +135,11 @@ void viscous_slave_pass(const Model& model, State& state, double dt) {
             viscous_slave<0>(model, state, s, viscous_factor);
         }
     }
+    // This configuration's measures are in previous_strain: they stand for the next step's
+    // start while nothing moves the state before it (remember_configuration()).
+    std::copy(state.position.begin(), state.position.end(), state.previous_position.begin());
+    std::copy(state.director.begin(), state.director.end(), state.previous_director.begin());
+    state.previous_strain_valid = true;
     double work = 0.0; // serial sum in slave order: identical for any thread count
     for (int s = 0; s < model.slaves; ++s)
         work += state.slave_dissipation[s];

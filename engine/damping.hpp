@@ -28,7 +28,9 @@ void check_damping(const DampingSettings& damping);
 void damp_velocities(const Model& model, State& state, double dt);
 
 // Keeps the positions and directors at the start of a step, from which the viscous slave
-// pass takes the strain increments of the step.
+// pass takes the strain increments of the step. The last pass left its own configuration
+// there; if the state is still in it, that pass's measures stand for the step's start.
+// Anything else (an edit between steps) replaces it and drops those measures.
 void remember_configuration(State& state);
 
 // The slave pass with Kelvin-Voigt resultants: elastic energies as kernel::slave_pass, and

@@ -99,6 +99,9 @@ void advance(const Model& model, State& state, double dt, long long count,
     }
     const double half = 0.5 * dt;
     const bool small = model.rotations == Rotations::small;
+    // The gather's chord forces read the neighbours' positions and directors
+    // (Model::chord_pair_*), so with them every gather must end before any drift.
+    const bool gather_reads_neighbours = !model.chord_pair_master.empty();
 #pragma omp parallel
     {
         // Each thread owns a contiguous block of masters for the kicks and drifts; the
@@ -116,13 +119,16 @@ void advance(const Model& model, State& state, double dt, long long count,
         for (long long k = 0; k < count; ++k) {
             kernel::slave_loop(model, state);
             // The gather and second half kick of step k, then, per master, the first half kick
-            // and drift of step k + 1: a master's kicks use only its own force, so only the
-            // next slave loop has to wait for every drift.
+            // and drift of step k + 1: a master's kicks use only its own force, so without
+            // chord forces only the next slave loop has to wait for every drift.
             kernel::gather_masters(model, state, begin, end, half);
             for (std::size_t w = 0; w < watched.size(); ++w)
                 if (watched[w] >= begin && watched[w] < end)
                     copy_watched(state, watched, w, k, watched_positions);
             if (k + 1 < count) {
+                if (gather_reads_neighbours) {
+#pragma omp barrier
+                }
                 for (int i = begin; i < end; ++i) {
                     kernel::kick_master(model, state, i, half, small);
                     drift_master(model, state, i, dt, small);

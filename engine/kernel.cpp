@@ -30,8 +30,7 @@ template <int size> void evaluate_slave(const Model& model, State& state, int s)
     work_densities(r, m, 0.5 * area, &state.slave_energy[3 * s]);
     write_slave_work(area, gradient_resultants(r, q, reference), q, ds, length,
                      model.bond_inverse_length[s], model.bond_shear(), work);
-    write_chord_work(area, r, q, reference,
-                     &state.chord_work[chord_work_size * model.chord_offset[s]]);
+    write_chord_resultants(area, r, q, work);
     if (model.director_hourglass)
         add_director_hourglass(model, q, state.director, s, state.slave_energy[3 * s + 1], work,
                                state.entry_director_work.data());
@@ -59,13 +58,30 @@ template <bool hourglass> void gather_master(const Model& model, State& state, i
                 g[c] -= entry_work[c];
         }
     }
-    const double* chord_work = state.chord_work.data();
-    for (int k = model.chord_gather_offset[i]; k < model.chord_gather_offset[i + 1]; ++k) {
-        const double sign = model.chord_gather_sign[k];
-        const double* w = &chord_work[chord_work_size * model.chord_gather_chord[k]];
+    // The transverse chords from i to each neighbour j: their slaves' resultants summed
+    // first, then one force from the two masters' difference (write_chord_resultants()).
+    const double* position = state.position.data();
+    const double* director = state.director.data();
+    for (int p = model.chord_pair_offset[i]; p < model.chord_pair_offset[i + 1]; ++p) {
+        double pull = 0.0, bend = 0.0;
+        for (int t = model.chord_term_offset[p]; t < model.chord_term_offset[p + 1]; ++t) {
+            const double beta = model.chord_term_coefficient[t];
+            const double* w = &slave_work[slave_work_size * model.chord_term_slave[t]];
+            pull += beta * w[chord_resultants_at];
+            bend += beta * w[chord_resultants_at + 1];
+        }
+        const int j = model.chord_pair_master[p];
+        double chord[3], turn[3];
         for (int c = 0; c < 3; ++c) {
-            f[c] -= sign * w[c];
-            g[c] -= sign * w[3 + c];
+            chord[c] = position[3 * i + c] - position[3 * j + c];
+            turn[c] = director[3 * i + c] - director[3 * j + c];
+        }
+        if (model.chord_shifted)
+            for (int c = 0; c < 3; ++c)
+                chord[c] += model.chord_pair_shift[3 * p + c];
+        for (int c = 0; c < 3; ++c) {
+            f[c] -= pull * chord[c] + bend * turn[c];
+            g[c] -= bend * chord[c];
         }
     }
     for (int c = 0; c < 3; ++c) {
@@ -189,19 +205,16 @@ using EndMask = long long __attribute__((vector_size(4 * sizeof(long long))));
                                                chord_tie};
     const BasicSlaveMeasures<Lanes> m = measures(q, ds, reference, true);
     const BasicResultants<Lanes> r = elastic_resultants(model, m, shear_weight);
-    Lanes energy[3], work[slave_work_size], chord_work[chord_work_size * max_transverse_chords];
+    Lanes energy[3], work[slave_work_size];
     work_densities(r, m, 0.5 * area, energy);
     write_slave_work(area, gradient_resultants(r, q, reference), q, ds, length, inverse_length,
                      true, work);
-    write_chord_work(area, r, q, reference, chord_work);
+    write_chord_resultants(area, r, q, work);
     for (int l = 0; l < lane_count; ++l) {
         for (int c = 0; c < 3; ++c)
             state.slave_energy[3 * slaves[l] + c] = energy[c][l];
         for (int c = 0; c < slave_work_size; ++c)
             state.slave_work[slave_work_size * slaves[l] + c] = work[c][l];
-        double* out = &state.chord_work[chord_work_size * model.chord_offset[slaves[l]]];
-        for (int c = 0; c < chord_work_size * q.transverse_chords; ++c)
-            out[c] = chord_work[c][l];
     }
 }
 

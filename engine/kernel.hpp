@@ -33,8 +33,10 @@ inline void take_sqrt(Lanes& x) {
 // bit for bit that of the double version.
 
 // Values per slave in State::slave_work: a_s dW/dg_1, dW/dg_2, dW/dh_1, dW/dh_2 (3 each), the
-// shear's director term (3) and, with the bond shear, its chord term (3).
-constexpr int slave_work_size = 18;
+// shear's director term (3), with the bond shear its chord term (3), and with
+// AcrossBond::chords the across-bond resultants its chords carry (2, write_chord_resultants()).
+constexpr int slave_work_size = 20;
+constexpr int chord_resultants_at = 18;
 
 // Surface gradient g_a = sum_j B_ja r_j (+ periodic shift), director gradient
 // h_a = sum_j B_ja d_j of one slave, and what its transverse shear needs: with the bond shear
@@ -297,7 +299,7 @@ inline void work_densities(const BasicResultants<T>& r, const BasicSlaveMeasures
 // With AcrossBond::chords, eps_22 and kap_22 depend on the state through the chords
 // and through p eps_11 + q eps_12 (p kap_11 + q kap_12), not through g2 . g2 (g2 . h2): the
 // resultants that multiply the gradients in write_slave_work() are then N_11 - p N_22, 0 and
-// N_12 - q N_22 / 2 (the same for M), and the chords carry the rest (write_chord_work()).
+// N_12 - q N_22 / 2 (the same for M), and the chords carry the rest (write_chord_resultants()).
 template <class T>
 inline BasicResultants<T> gradient_resultants(const BasicResultants<T>& r,
                                               const BasicSlaveGradients<T>& q,
@@ -313,23 +315,23 @@ inline BasicResultants<T> gradient_resultants(const BasicResultants<T>& r,
     return path;
 }
 
-// Per transverse chord (chord_work_size values): a_s dW/dc_k = 2 a_s beta_k (N_22 c_k +
-// M_22 t_k) and a_s dW/dt_k = 2 a_s beta_k M_22 c_k, which the gather adds at the chord's
-// other master and subtracts at its bond end (forces and director forces).
-constexpr int chord_work_size = 6;
+// The chords' share of a slave's work (slave_work entries chord_resultants_at, + 1):
+// 2 a_s N_22 and 2 a_s M_22, zero without transverse chords. A chord c_k = r_other - r_end
+// (+ shift), t_k = d_other - d_end then takes a_s dW/dc_k = beta_k (2 a_s N_22 c_k +
+// 2 a_s M_22 t_k) and a_s dW/dt_k = beta_k 2 a_s M_22 c_k, which act at its other master
+// and, negated, at its bond end. The gather forms them there from the two masters' state,
+// with the slaves that share the chord summed first (Model::chord_pair_*): 2 values stored
+// per slave instead of 6 per chord.
 template <class T, class Scalar>
-inline void write_chord_work(const Scalar& area, const BasicResultants<T>& r,
-                             const BasicSlaveGradients<T>& q,
-                             const BasicSlaveReference<T>& reference, T* out) {
-    for (int c = 0; c < q.transverse_chords; ++c) {
-        const T scale = 2.0 * area * reference.chord_coefficient[c];
-        const T pull = scale * r.n[1], bend = scale * r.m[1];
-        for (int k = 0; k < 3; ++k) {
-            out[chord_work_size * c + k] =
-                pull * q.transverse[c][k] + bend * q.transverse_turn[c][k];
-            out[chord_work_size * c + 3 + k] = bend * q.transverse[c][k];
-        }
+inline void write_chord_resultants(const Scalar& area, const BasicResultants<T>& r,
+                                   const BasicSlaveGradients<T>& q, T* w) {
+    if (q.transverse_chords == 0) {
+        w[chord_resultants_at] = T{};
+        w[chord_resultants_at + 1] = T{};
+        return;
     }
+    w[chord_resultants_at] = (2.0 * area) * r.n[1];
+    w[chord_resultants_at + 1] = (2.0 * area) * r.m[1];
 }
 
 // Lanes pass by reference here and above: a 32-byte vector passed by value travels in a ymm

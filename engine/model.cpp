@@ -572,24 +572,48 @@ Model build_model(const ShellGeometry& g, const ModelSettings& s) {
         m.gather_shear[2 * k] = m.entry_shear[2 * m.gather_entry[k]];
         m.gather_shear[2 * k + 1] = m.entry_shear[2 * m.gather_entry[k] + 1];
     }
-    // The gather's chord lists, in chord order per master (a fixed order, as above).
-    const int chords = static_cast<int>(m.chord_coefficient.size());
-    m.chord_gather_offset.assign(n + 1, 0);
-    for (int k = 0; k < 2 * chords; ++k)
-        ++m.chord_gather_offset[m.stencil_master[m.chord_entry[k]] + 1];
-    for (int i = 0; i < n; ++i)
-        m.chord_gather_offset[i + 1] += m.chord_gather_offset[i];
-    m.chord_gather_chord.resize(2 * chords);
-    m.chord_gather_sign.resize(2 * chords);
+    // The gather's chord pairs: each chord appears at both its masters; per master the
+    // pairs come in the order of their first chord and the terms in chord order (a fixed
+    // order, as above).
     {
-        std::vector<int> fill(m.chord_gather_offset.begin(), m.chord_gather_offset.end() - 1);
-        for (int k = 0; k < 2 * chords; ++k) {
-            const int at = fill[m.stencil_master[m.chord_entry[k]]]++;
-            m.chord_gather_chord[at] = k / 2;
-            m.chord_gather_sign[at] = k % 2 == 0 ? -1.0 : 1.0;
+        struct ChordSide {
+            int neighbour, slave;
+            double shift[3], coefficient;
+        };
+        std::vector<std::vector<ChordSide>> sides(n);
+        for (int s_index = 0; s_index < m.slaves; ++s_index)
+            for (int k = m.chord_offset[s_index]; k < m.chord_offset[s_index + 1]; ++k) {
+                const int end = m.stencil_master[m.chord_entry[2 * k]];
+                const int other = m.stencil_master[m.chord_entry[2 * k + 1]];
+                const double* shift = &m.chord_shift[3 * k];
+                const double coefficient = m.chord_coefficient[k];
+                sides[other].push_back({end, s_index, {shift[0], shift[1], shift[2]}, coefficient});
+                sides[end].push_back(
+                    {other, s_index, {-shift[0], -shift[1], -shift[2]}, coefficient});
+            }
+        m.chord_pair_offset.assign(1, 0);
+        m.chord_term_offset.assign(1, 0);
+        for (int i = 0; i < n; ++i) {
+            std::vector<bool> taken(sides[i].size(), false);
+            for (std::size_t a = 0; a < sides[i].size(); ++a) {
+                if (taken[a]) continue;
+                const ChordSide& pair = sides[i][a];
+                m.chord_pair_master.push_back(pair.neighbour);
+                m.chord_pair_shift.insert(m.chord_pair_shift.end(), pair.shift, pair.shift + 3);
+                for (std::size_t b = a; b < sides[i].size(); ++b) {
+                    const ChordSide& term = sides[i][b];
+                    if (term.neighbour != pair.neighbour ||
+                        !std::equal(term.shift, term.shift + 3, pair.shift))
+                        continue;
+                    taken[b] = true;
+                    m.chord_term_slave.push_back(term.slave);
+                    m.chord_term_coefficient.push_back(term.coefficient);
+                }
+                m.chord_term_offset.push_back(static_cast<int>(m.chord_term_slave.size()));
+            }
+            m.chord_pair_offset.push_back(static_cast<int>(m.chord_pair_master.size()));
         }
     }
-    // Interior slaves: an interior bond's 6 masters and, with the tied strain, its 4 chords.
     // Interior slaves: an interior bond's 6 masters and, with the chord strains, its 4 chords,
     // chord c from end 0 or 1 to place c + 2 (add_transverse_chords()).
     const bool tied = m.across_bond == AcrossBond::chords;

@@ -128,12 +128,18 @@ struct Model {
     std::vector<double> chord_shift;               // 3 per chord: periodic image shift of c_k
     bool chord_shifted = false;                    // some chord_shift is not zero (periodic seams)
     std::vector<double> chord_tie;                 // 2 per slave: p, q
-    // Master -> chord lists for the gather: the chord and the sign its force takes there (+1
-    // at the other master, -1 at the bond end).
-    std::vector<int> chord_gather_offset;  // masters + 1
-    std::vector<int> chord_gather_chord;   // per gather item
-    std::vector<double> chord_gather_sign; // per gather item
-    std::vector<double> slave_tangent;     // 6 per slave: reference frame t1, t2 of the slave
+    // The gather's chord pairs: per master i the neighbours j it shares transverse chords with
+    // (one pair per j and periodic shift), each with the shift that makes r_i - r_j the chord
+    // seen from i (+ the chord's at its other master, - at its bond end) and the chords'
+    // (slave, beta_k) terms, so that the force is formed once per neighbour
+    // (kernel::write_chord_resultants()).
+    std::vector<int> chord_pair_offset;         // masters + 1
+    std::vector<int> chord_pair_master;         // per pair: j
+    std::vector<double> chord_pair_shift;       // 3 per pair
+    std::vector<int> chord_term_offset;         // pairs + 1
+    std::vector<int> chord_term_slave;          // per term
+    std::vector<double> chord_term_coefficient; // per term: beta_k
+    std::vector<double> slave_tangent;          // 6 per slave: reference frame t1, t2 of the slave
     // Only with director_hourglass: X_j, the stencil offsets from their centroid in the slave
     // frame, and the reference hourglass shear strains (kernel::director_hourglass).
     std::vector<double> stencil_position; // 2 per entry

@@ -47,11 +47,11 @@ T slave_energy_gradient(const Model& model, int s, const T* r, const T* d, T* dr
     const BasicSlaveMeasures<T> m = measures(q, ds, reference, model.bond_shear());
     const BasicResultants<T> resultants = elastic_resultants(model, m, model.shear_weight[s]);
     const double area = model.slave_area[s];
-    T energy[3], w[slave_work_size], chord_work[chord_work_size * max_transverse_chords];
+    T energy[3], w[slave_work_size];
     work_densities(resultants, m, 0.5 * area, energy);
     write_slave_work(area, gradient_resultants(resultants, q, reference), q, ds, length,
                      model.bond_inverse_length[s], model.bond_shear(), w);
-    write_chord_work(area, resultants, q, reference, chord_work);
+    write_chord_resultants(area, resultants, q, w);
     const int entries = end - begin;
     for (int k = 0; k < 3 * entries; ++k)
         dd[k] = T{};
@@ -71,12 +71,15 @@ T slave_energy_gradient(const Model& model, int s, const T* r, const T* d, T* dr
         const int chord = chord_begin + c;
         const int end_place = model.chord_entry[2 * chord] - begin;
         const int other_place = model.chord_entry[2 * chord + 1] - begin;
-        const T* work = &chord_work[chord_work_size * c];
+        const T& beta = chord_coefficient[c];
+        const T pull = beta * w[chord_resultants_at], bend = beta * w[chord_resultants_at + 1];
         for (int k = 0; k < 3; ++k) {
-            dr[3 * other_place + k] += work[k];
-            dr[3 * end_place + k] -= work[k];
-            dd[3 * other_place + k] += work[3 + k];
-            dd[3 * end_place + k] -= work[3 + k];
+            const T along = pull * q.transverse[c][k] + bend * q.transverse_turn[c][k];
+            const T turn = bend * q.transverse[c][k];
+            dr[3 * other_place + k] += along;
+            dr[3 * end_place + k] -= along;
+            dd[3 * other_place + k] += turn;
+            dd[3 * end_place + k] -= turn;
         }
     }
     return energy[0] + energy[1] + energy[2];

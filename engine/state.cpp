@@ -30,10 +30,10 @@ State make_rest_state(const Model& model) {
         state.previous_position = state.position;
         state.previous_director = state.director;
         state.slave_dissipation.assign(model.slaves, 0.0);
+        state.previous_strain.assign(strain_measures * model.slaves, 0.0);
     }
     state.slave_energy.assign(3 * model.slaves, 0.0);
     state.slave_work.assign(kernel::slave_work_size * model.slaves, 0.0);
-    state.chord_work.assign(kernel::chord_work_size * model.chord_coefficient.size(), 0.0);
     if (model.director_hourglass)
         state.entry_director_work.assign(3 * model.stencil_master.size(), 0.0);
     allocate_contact_buffers(model, state);

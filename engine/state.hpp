@@ -8,6 +8,9 @@
 
 namespace hmps {
 
+// Strain measures of a slave in State::previous_strain: eps (3), gam (2), kap (3).
+inline constexpr int strain_measures = 8;
+
 struct State {
     double time = 0.0;
     long long step = 0;
@@ -23,14 +26,18 @@ struct State {
     double dissipated = 0.0;            // J removed by damping and friction since t = 0
     std::vector<double> director_force; // 3 per master: -dU/dd
     std::vector<double> external_director_force; // 3 per master, only with loads (moments)
-    // Only with strain-rate damping: the configuration at the start of the step and the
-    // viscous work of each slave over the step.
+    // Only with strain-rate damping: the configuration at the start of the step, the
+    // viscous work of each slave over the step, and the strain measures of the configuration
+    // the last viscous pass saw (eps 3, gam 2, kap 3 per slave), valid while the state is
+    // still in that configuration at the next step's start (remember_configuration()), so
+    // each step evaluates its slaves' measures once instead of twice.
     std::vector<double> previous_position, previous_director; // 3 per master
-    std::vector<double> slave_dissipation;                    // 1 per slave (J)
-    double viscous_work = 0.0;        // J, sum of slave_dissipation of the last step
-    std::vector<double> slave_energy; // 3 per slave: membrane, shear, bending (J)
-    std::vector<double> slave_work;   // kernel::slave_work_size per slave (kernel.hpp)
-    std::vector<double> chord_work;   // kernel::chord_work_size per transverse chord
+    std::vector<double> previous_strain;                      // strain_measures per slave
+    bool previous_strain_valid = false;
+    std::vector<double> slave_dissipation; // 1 per slave (J)
+    double viscous_work = 0.0;             // J, sum of slave_dissipation of the last step
+    std::vector<double> slave_energy;      // 3 per slave: membrane, shear, bending (J)
+    std::vector<double> slave_work;        // kernel::slave_work_size per slave (kernel.hpp)
     // Only with director_hourglass: its dU/dd_j per stencil entry (3 each), gathered per master.
     std::vector<double> entry_director_work;
 

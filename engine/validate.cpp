@@ -154,11 +154,17 @@ void check_model(const Model& m, Checker& c) {
     }
     c.size(m.chord_tie, "model.chord_tie", 2, slaves, "slave");
     c.finite(m.chord_tie, "model.chord_tie");
-    c.offsets(m.chord_gather_offset, "model.chord_gather_offset", masters, "master",
-              m.chord_entry.size());
-    c.indices(m.chord_gather_chord, "model.chord_gather_chord", chords, "chord");
-    c.size(m.chord_gather_sign, "model.chord_gather_sign", 1,
-           static_cast<long long>(m.chord_gather_chord.size()), "chord gather item");
+    const long long pairs = static_cast<long long>(m.chord_pair_master.size());
+    c.offsets(m.chord_pair_offset, "model.chord_pair_offset", masters, "master",
+              m.chord_pair_master.size());
+    c.indices(m.chord_pair_master, "model.chord_pair_master", masters, "master");
+    c.size(m.chord_pair_shift, "model.chord_pair_shift", 3, pairs, "chord pair");
+    c.finite(m.chord_pair_shift, "model.chord_pair_shift");
+    c.offsets(m.chord_term_offset, "model.chord_term_offset", pairs, "chord pair",
+              2 * m.chord_coefficient.size());
+    c.indices(m.chord_term_slave, "model.chord_term_slave", slaves, "slave");
+    c.size(m.chord_term_coefficient, "model.chord_term_coefficient", 1, 2 * chords, "chord side");
+    c.finite(m.chord_term_coefficient, "model.chord_term_coefficient");
     if (m.director_hourglass) {
         c.size(m.stencil_position, "model.stencil_position", 2, static_cast<long long>(entries),
                "stencil entry");
@@ -251,9 +257,6 @@ void check_state(const Model& m, const State& s, Checker& c) {
     c.size(s.slave_work, "state.slave_work", kernel::slave_work_size, slaves, "slave");
     c.finite(s.slave_energy, "state.slave_energy");
     c.finite(s.slave_work, "state.slave_work");
-    c.size(s.chord_work, "state.chord_work", kernel::chord_work_size,
-           static_cast<long long>(m.chord_coefficient.size()), "chord");
-    c.finite(s.chord_work, "state.chord_work");
     c.finite(s.external_work, "state.external_work");
     c.finite(s.dissipated, "state.dissipated");
     if (m.contact.active()) {

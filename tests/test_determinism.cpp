@@ -90,9 +90,9 @@ State run_scene(const DeterminismScene& spec) {
 
 const DeterminismScene scenes[] = {
     // Small rotations, a clamp, the bare kernel in one parallel region.
-    {"cantilever.toml", {}, 200, 0x8ef44f2b75d74b19ULL},
+    {"cantilever.toml", {}, 200, 0x758733455a56a9ebULL},
     // Finite rotations, no supports, rotary inertia scaling, a random start.
-    {"free_plate.toml", {}, 400, 0x9b727b0210310f97ULL},
+    {"free_plate.toml", {}, 400, 0x3ada0c227ed41463ULL},
     // Finite rotations, gravity, mass and strain-rate damping, friction and self-contact: the
     // sheet falls on a rod (the sphere made a cylinder) and its two halves swing into each
     // other under it (at step ~600) before they reach the ground.
@@ -100,11 +100,11 @@ const DeterminismScene scenes[] = {
      {"shell.spacing=0.0625", "obstacle[0].type=cylinder", "obstacle[0].center=[0, 0, 0.6]",
       "obstacle[0].axis=[0, 1, 0]", "obstacle[0].radius=0.03", "obstacle[0].length=2"},
      700,
-     0x0ea306f620ad483cULL},
+     0xc246bf700da10957ULL},
     // A cylindrical shell: gravity, two diaphragms (partial supports), damping from t = 0.
-    {"curved_roof.toml", {"shell.spacing=2.5", "damping.start=0"}, 300, 0xae0c432e0fdae797ULL},
+    {"curved_roof.toml", {"shell.spacing=2.5", "damping.start=0"}, 300, 0xe8d761f17e027599ULL},
     // A hemisphere with a clamped opening and a ramped point load on a box of masters.
-    {"hemisphere_ring.toml", {"shell.spacing=0.2"}, 300, 0xa08ff8c67df96736ULL},
+    {"hemisphere_ring.toml", {"shell.spacing=0.2"}, 300, 0x6f8eff9687099a13ULL},
 };
 
 } // namespace

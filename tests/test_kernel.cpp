@@ -14,11 +14,9 @@ using namespace hmps::test;
 
 namespace {
 
-constexpr int most_chord_work = kernel::chord_work_size * kernel::max_transverse_chords;
-
-// Energies (3), work and chord work of slave s from the one-slave formulas.
+// Energies (3) and work of slave s from the one-slave formulas.
 void one_slave(const Model& model, const State& state, int s, double energy[3],
-               double work[kernel::slave_work_size], double chord_work[most_chord_work]) {
+               double work[kernel::slave_work_size]) {
     const kernel::SlaveGradients q = kernel::gradients(model, state.position, state.director, s);
     double ds[3];
     const double length = kernel::slave_director(model, q, ds);
@@ -28,7 +26,7 @@ void one_slave(const Model& model, const State& state, int s, double energy[3],
     kernel::work_densities(r, m, 0.5 * model.slave_area[s], energy);
     kernel::write_slave_work(model.slave_area[s], kernel::gradient_resultants(r, q, reference), q,
                              ds, length, model.bond_inverse_length[s], model.bond_shear(), work);
-    kernel::write_chord_work(model.slave_area[s], r, q, reference, chord_work);
+    kernel::write_chord_resultants(model.slave_area[s], r, q, work);
 }
 
 Model cylinder_model() {
@@ -58,16 +56,12 @@ TEST_CASE("the slave pass gives every slave the bits of the one-slave formulas (
         int interior = 0, differing = 0, chords = 0;
         for (int s = 0; s < model.slaves; ++s) {
             interior += model.stencil_offset[s + 1] - model.stencil_offset[s] == 6;
-            double energy[3], work[kernel::slave_work_size], chord_work[most_chord_work];
-            one_slave(model, state, s, energy, work, chord_work);
-            const int chord = model.chord_offset[s];
-            const int slave_chords = model.chord_offset[s + 1] - chord;
-            chords += slave_chords;
-            differing += std::memcmp(energy, &state.slave_energy[3 * s], sizeof energy) != 0 ||
-                         std::memcmp(work, &state.slave_work[kernel::slave_work_size * s],
-                                     sizeof work) != 0 ||
-                         std::memcmp(chord_work, &state.chord_work[kernel::chord_work_size * chord],
-                                     sizeof(double) * kernel::chord_work_size * slave_chords) != 0;
+            double energy[3], work[kernel::slave_work_size];
+            one_slave(model, state, s, energy, work);
+            chords += model.chord_offset[s + 1] - model.chord_offset[s];
+            differing +=
+                std::memcmp(energy, &state.slave_energy[3 * s], sizeof energy) != 0 ||
+                std::memcmp(work, &state.slave_work[kernel::slave_work_size * s], sizeof work) != 0;
         }
         INFO("slaves " << model.slaves << ", interior " << interior << ", chords " << chords);
         CHECK(interior > model.slaves / 2); // most blocks of four go through the lanes
