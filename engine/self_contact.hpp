@@ -1,6 +1,7 @@
 // Self-contact of a shell (cloth): masters closer than a contact distance that are not
-// stencil neighbours repel through a penalty potential. Candidates come from a spatial hash
-// rebuilt every step in preallocated buffers. A model without it never calls into this file.
+// stencil neighbours repel through a penalty potential. Candidates are kept across steps in
+// Verlet lists (the distance plus a skin), rebuilt from a spatial hash when a master has moved
+// half the skin. A model without it never calls into this file.
 #pragma once
 
 #include <vector>
@@ -43,8 +44,8 @@ SelfContactModel make_self_contact_model(const Model& model, const SelfContactSe
 // Sizes the spatial-hash buffers of the state.
 void allocate_self_contact_buffers(const Model& model, State& state);
 
-// Rebuilds the hash at the current positions and adds the pair forces to state.force and half
-// of each pair's energy to both masters' state.contact_energy.
+// Adds the pair forces to state.force and half of each pair's energy to both masters'
+// state.contact_energy, rebuilding the candidate lists first when they are stale.
 void add_self_contact_forces(const Model& model, State& state);
 
 // Squared frequency bound of the self-contact penalty: a master between two partners,

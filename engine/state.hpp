@@ -43,13 +43,24 @@ struct State {
 
     // Contact (engine/contact.hpp), allocated only when the model has obstacles or
     // self-contact: penalty energy per master, obstacle normal force per master (for
-    // friction), and the self-contact spatial hash rebuilt every step.
+    // friction), and the self-contact spatial hash and candidate lists.
     std::vector<double> contact_energy;       // 1 per master
     std::vector<double> contact_normal_force; // 3 per master, with obstacles
     std::vector<int> hash_cell;               // 3 per master: grid cell of the position
     std::vector<int> hash_bucket;             // 1 per master
     std::vector<int> hash_start;              // buckets + 1 offsets into hash_master
     std::vector<int> hash_master;             // masters sorted by bucket, in master order
+    // Self-contact candidates (Verlet lists): per master the partners within the contact
+    // distance plus a skin at the positions contact_anchor held, in ascending index, rebuilt
+    // when a master has moved half the skin from its anchor. Only the pairs closer than the
+    // distance act, summed in index order, so the forces do not depend on when a list was
+    // built. They are rebuilt too when the reach they were built for is not the model's
+    // (0: none yet; a changed contact distance).
+    std::vector<int> contact_list_offset; // masters + 1
+    std::vector<int> contact_list;        // partners
+    std::vector<double> contact_anchor;   // 3 per master
+    double contact_list_reach = 0.0;      // m
+    long long contact_list_builds = 0;    // rebuilds so far (a figure for the benchmarks)
 };
 
 // At rest in the reference configuration, forces computed.

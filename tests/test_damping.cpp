@@ -233,6 +233,37 @@ TEST_CASE("damped runs are bit-identical on 1 and 2 threads", "[damping][determi
     CHECK(one.dissipated == two.dissipated);
 }
 
+TEST_CASE("the viscous pass's kept start measures give the bits of evaluating the start "
+          "configuration again, through an edit between steps",
+          "[damping]") {
+    const Model model = strip({0.0, 0.005});
+    const double dt = 0.9 * stable_time_step(model);
+    // forget: drop the kept measures before every step, so each step evaluates its start.
+    const auto run = [&](bool forget) {
+        State state = make_rest_state(model);
+        RandomPerturbation perturbation;
+        perturbation.velocity = 1e-3;
+        perturbation.angular_velocity = 1e-3;
+        add_random_perturbation(model, state, perturbation);
+        for (int n = 0; n < 200; ++n) {
+            if (n == 100) { // an edit between steps: the tip masters moved up
+                for (int i = 0; i < model.masters; ++i)
+                    if (model.reference_position[3 * i] > 0.9) state.position[3 * i + 2] += 1e-4;
+                finish_state_edit(model, state);
+            }
+            if (forget) state.previous_strain_valid = false;
+            step(model, state, dt);
+        }
+        return state;
+    };
+    const State kept = run(false), evaluated = run(true);
+    CHECK(kept.previous_strain_valid);
+    CHECK(same_bits(kept.position, evaluated.position));
+    CHECK(same_bits(kept.velocity, evaluated.velocity));
+    CHECK(kept.dissipated == evaluated.dissipated);
+    CHECK(kept.dissipated > 0.0);
+}
+
 TEST_CASE("damping from damping.start on: undamped bit for bit before, decaying after",
           "[damping]") {
     const double start = 1.0;

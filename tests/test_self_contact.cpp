@@ -210,6 +210,35 @@ TEST_CASE("two layers colliding stay a contact distance apart and conserve energ
     }
 }
 
+TEST_CASE("candidate lists kept across steps give the bits of lists rebuilt every step, and "
+          "are rebuilt only after a master has moved half the skin",
+          "[self_contact]") {
+    const double d = std::max(thickness, spacing);
+    const Model model =
+        build_model(two_layers(2.5 * d, 0.3 * spacing, 0.1 * spacing), settings_with(enabled()));
+    const double dt = 0.9 * stable_time_step(model);
+    const int steps = static_cast<int>(0.4 / dt);
+    double largest_contact = 0.0;
+    const auto run = [&](bool rebuild_every_step) {
+        State state = approaching(model);
+        for (int n = 0; n < steps; ++n) {
+            if (rebuild_every_step) state.contact_list_reach = 0.0;
+            step(model, state, dt);
+            largest_contact = std::max(largest_contact, energies(model, state).contact);
+        }
+        return state;
+    };
+    const State kept = run(false), rebuilt = run(true);
+    INFO(steps << " steps, " << kept.contact_list_builds << " list builds");
+    REQUIRE(largest_contact > 0.0); // the layers touch and rebound
+    CHECK(same_bits(kept.position, rebuilt.position));
+    CHECK(same_bits(kept.velocity, rebuilt.velocity));
+    CHECK(rebuilt.contact_list_builds > steps);
+    // Each layer moves 0.5 m/s until it touches: half the skin (d / 2) takes 0.125 s.
+    CHECK(kept.contact_list_builds >= 2);
+    CHECK(kept.contact_list_builds * 10 < steps);
+}
+
 TEST_CASE("the stable step accounts for the self-contact stiffness", "[self_contact][stability]") {
     const double d = std::max(thickness, spacing);
     const Model free_model = build_model(two_layers(2.5 * d, 0, 0), settings_with({}));
