@@ -16,18 +16,26 @@ SlaveMeasures slave_measures(const Model& model, const State& state, int slave) 
 
 namespace {
 
-// Energies and work of slave s, whose stencil has size masters (0: any number).
-template <int size> void evaluate_slave(const Model& model, State& state, int s) {
+// Energies and work of slave s, whose stencil has size masters (0: any number); with
+// viscous, the Kelvin-Voigt resultants of viscous_slave_loop() too.
+template <int size, bool viscous>
+void evaluate_slave(const Model& model, State& state, int s, double viscous_factor) {
     const SlaveGradients q = gradients<size>(model, state.position, state.director, s);
     double ds[3];
     const double length = slave_director(model, q, ds);
     const BasicSlaveReference<double> reference = slave_reference(model, s);
     const SlaveMeasures m = measures(q, ds, reference, model.bond_shear());
 
-    const Resultants r = elastic_resultants(model, m, model.shear_weight[s]);
+    Resultants r = elastic_resultants(model, m, model.shear_weight[s]);
     const double area = model.slave_area[s];
     double* work = &state.slave_work[slave_work_size * s];
     work_densities(r, m, 0.5 * area, &state.slave_energy[3 * s]);
+    if constexpr (viscous) {
+        double* strain = &state.previous_strain[strain_measures * s];
+        add_viscous_resultants(model, m, strain, model.shear_weight[s], area, viscous_factor, r,
+                               state.slave_dissipation[s]);
+        store_measures(m, strain);
+    }
     write_slave_work(area, gradient_resultants(r, q, reference), q, ds, length,
                      model.bond_inverse_length[s], model.bond_shear(), work);
     write_chord_resultants(area, r, q, work);
@@ -113,8 +121,9 @@ using EndMask = long long __attribute__((vector_size(4 * sizeof(long long))));
 // control, in the lanes of one evaluation: the same operations in the same order as
 // evaluate_slave<6> (the build contracts no multiply-add: -std=c++20, not gnu++20), so the
 // same bits.
+template <bool viscous>
 [[gnu::always_inline]] inline void evaluate_lanes(const Model& model, State& state,
-                                                  const int* slaves) {
+                                                  const int* slaves, double viscous_factor) {
     BasicSlaveGradients<Lanes> q;
     for (int k = 0; k < 3; ++k) {
         q.g1[k] = per_slave(model.gradient_shift, 6, slaves, k);
@@ -204,9 +213,22 @@ using EndMask = long long __attribute__((vector_size(4 * sizeof(long long))));
                                                chord_curvature_reference,
                                                chord_tie};
     const BasicSlaveMeasures<Lanes> m = measures(q, ds, reference, true);
-    const BasicResultants<Lanes> r = elastic_resultants(model, m, shear_weight);
+    BasicResultants<Lanes> r = elastic_resultants(model, m, shear_weight);
     Lanes energy[3], work[slave_work_size];
     work_densities(r, m, 0.5 * area, energy);
+    if constexpr (viscous) {
+        Lanes start[strain_measures], dissipation;
+        for (int c = 0; c < strain_measures; ++c)
+            start[c] = per_slave(state.previous_strain, strain_measures, slaves, c);
+        add_viscous_resultants(model, m, start, shear_weight, area, viscous_factor, r, dissipation);
+        const Lanes now[strain_measures] = {m.eps[0], m.eps[1], m.eps[2], m.gam[0],
+                                            m.gam[1], m.kap[0], m.kap[1], m.kap[2]};
+        for (int l = 0; l < lane_count; ++l) {
+            state.slave_dissipation[slaves[l]] = dissipation[l];
+            for (int c = 0; c < strain_measures; ++c)
+                state.previous_strain[strain_measures * slaves[l] + c] = now[c][l];
+        }
+    }
     write_slave_work(area, gradient_resultants(r, q, reference), q, ds, length, inverse_length,
                      true, work);
     write_chord_resultants(area, r, q, work);
@@ -219,16 +241,18 @@ using EndMask = long long __attribute__((vector_size(4 * sizeof(long long))));
 }
 
 // One slave, by the size of its stencil.
-[[gnu::always_inline]] inline void evaluate_one(const Model& model, State& state, int s) {
+template <bool viscous>
+[[gnu::always_inline]] inline void evaluate_one(const Model& model, State& state, int s,
+                                                double viscous_factor) {
     switch (model.stencil_offset[s + 1] - model.stencil_offset[s]) {
     case 6: // a bond inside a quad lattice
-        evaluate_slave<6>(model, state, s);
+        evaluate_slave<6, viscous>(model, state, s, viscous_factor);
         break;
     case 4: // a bond on its boundary
-        evaluate_slave<4>(model, state, s);
+        evaluate_slave<4, viscous>(model, state, s, viscous_factor);
         break;
     default:
-        evaluate_slave<0>(model, state, s);
+        evaluate_slave<0, viscous>(model, state, s, viscous_factor);
     }
 }
 
@@ -237,34 +261,47 @@ using EndMask = long long __attribute__((vector_size(4 * sizeof(long long))));
 // few left over and the other slaves one at a time. Only here are lanes one register each;
 // in the portable build's SSE2 they are two halves, and filling them lane by lane made the
 // pass slower than one slave at a time.
-[[gnu::target("avx2")]] void slave_loop_in_lanes(const Model& model, State& state) {
+template <bool viscous>
+[[gnu::target("avx2")]] void slave_loop_in_lanes(const Model& model, State& state,
+                                                 double viscous_factor) {
     const int* interior = model.interior_slaves.data();
     const int groups = static_cast<int>(model.interior_slaves.size()) / lane_count;
     const int tail = static_cast<int>(model.interior_slaves.size()) - groups * lane_count;
     const int others = static_cast<int>(model.other_slaves.size());
 #pragma omp for schedule(static) nowait
     for (int g = 0; g < groups; ++g)
-        evaluate_lanes(model, state, interior + lane_count * g);
+        evaluate_lanes<viscous>(model, state, interior + lane_count * g, viscous_factor);
 #pragma omp for schedule(static)
     for (int k = 0; k < tail + others; ++k)
-        evaluate_one(model, state,
-                     k < tail ? interior[groups * lane_count + k] : model.other_slaves[k - tail]);
+        evaluate_one<viscous>(model, state,
+                              k < tail ? interior[groups * lane_count + k]
+                                       : model.other_slaves[k - tail],
+                              viscous_factor);
 }
 #endif
 
-} // namespace
-
-void slave_loop(const Model& model, State& state) {
+template <bool viscous>
+void any_slave_loop(const Model& model, State& state, double viscous_factor) {
 #if defined(__x86_64__)
     static const bool avx2 = __builtin_cpu_supports("avx2");
     if (avx2 && model.bond_shear() && !model.director_hourglass) {
-        slave_loop_in_lanes(model, state);
+        slave_loop_in_lanes<viscous>(model, state, viscous_factor);
         return;
     }
 #endif
 #pragma omp for schedule(static)
     for (int s = 0; s < model.slaves; ++s)
-        evaluate_one(model, state, s);
+        evaluate_one<viscous>(model, state, s, viscous_factor);
+}
+
+} // namespace
+
+void slave_loop(const Model& model, State& state) {
+    any_slave_loop<false>(model, state, 0.0);
+}
+
+void viscous_slave_loop(const Model& model, State& state, double viscous_factor) {
+    any_slave_loop<true>(model, state, viscous_factor);
 }
 
 void gather_masters(const Model& model, State& state, int begin, int end, double kick_dt) {

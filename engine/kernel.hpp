@@ -456,6 +456,52 @@ void gather_pass(const Model& model, State& state, double kick_dt);
 // slaves are shared out.
 void slave_loop(const Model& model, State& state);
 
+// The slave pass with Kelvin-Voigt resultants (damping.hpp, viscous_slave_pass()): energies
+// as slave_loop(); each slave's strain increment from its measures at the step's start in
+// state.previous_strain (which it then overwrites with its measures now), the viscous
+// resultants viscous_factor C increment added to the elastic ones in the work, and its
+// viscous work a_s sigma_v : increment into state.slave_dissipation. A worksharing loop as
+// slave_loop(), with the same lanes.
+void viscous_slave_loop(const Model& model, State& state, double viscous_factor);
+
+// A slave's measures as State::previous_strain holds them (strain_measures values).
+inline void store_measures(const SlaveMeasures& m, double* out) {
+    for (int k = 0; k < 3; ++k) {
+        out[k] = m.eps[k];
+        out[5 + k] = m.kap[k];
+    }
+    for (int k = 0; k < 2; ++k)
+        out[3 + k] = m.gam[k];
+}
+
+// Viscous part of a slave's step (viscous_slave_loop()): the strain increment m - start,
+// where start[c] is measure c as store_measures() orders them, its resultants
+// factor C increment added to r, and its viscous work into dissipation.
+template <class T, class Weight, class Area>
+inline void add_viscous_resultants(const Model& model, const BasicSlaveMeasures<T>& m,
+                                   const T start[strain_measures], const Weight& shear_weight,
+                                   const Area& area, double factor, BasicResultants<T>& r,
+                                   T& dissipation) {
+    // Differences of the objective measures, so a rigid step gives zero to round-off.
+    BasicSlaveMeasures<T> increment;
+    for (int k = 0; k < 3; ++k) {
+        increment.eps[k] = m.eps[k] - start[k];
+        increment.kap[k] = m.kap[k] - start[5 + k];
+    }
+    for (int k = 0; k < 2; ++k)
+        increment.gam[k] = m.gam[k] - start[3 + k];
+    const BasicResultants<T> viscous = elastic_resultants(model, increment, shear_weight, factor);
+    T work[3]; // a_s sigma_v : (strain increment), >= 0 as C is positive definite
+    work_densities(viscous, increment, area, work);
+    dissipation = work[0] + work[1] + work[2];
+    for (int k = 0; k < 3; ++k) {
+        r.n[k] += viscous.n[k];
+        r.m[k] += viscous.m[k];
+    }
+    for (int k = 0; k < 2; ++k)
+        r.q[k] += viscous.q[k];
+}
+
 // gather_pass for the masters begin .. end - 1 only, on the calling thread (no barrier).
 void gather_masters(const Model& model, State& state, int begin, int end, double kick_dt);
 
