@@ -22,8 +22,12 @@ bool finite(const std::vector<double>& values) {
 } // namespace
 
 TEST_CASE("every demo scene loads, builds and steps at a coarse spacing", "[demos]") {
-    // Coarse spacings keep each run to a few hundred masters.
+    // Coarse spacings keep each run to a few hundred masters; the cantilever and the free
+    // plate are that small at their own spacing, and the free plate's white-noise start is
+    // where a step too close to the stable limit shows first as energy drift.
     const std::pair<std::string, std::string> demos[] = {
+        {"cantilever", "shell.spacing=0.333"},
+        {"free_plate", "shell.spacing=0.25"},
         {"cloth_drape", "shell.spacing=0.1"},
         {"cloth_hang", "shell.spacing=0.1"},
         {"curved_roof", "shell.spacing=5"},

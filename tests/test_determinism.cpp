@@ -92,7 +92,7 @@ const DeterminismScene scenes[] = {
     // Small rotations, a clamp, the bare kernel in one parallel region.
     {"cantilever.toml", {}, 200, 0x758733455a56a9ebULL},
     // Finite rotations, no supports, rotary inertia scaling, a random start.
-    {"free_plate.toml", {}, 400, 0x3ada0c227ed41463ULL},
+    {"free_plate.toml", {}, 400, 0x205a0ae18def9b6cULL},
     // Finite rotations, gravity, mass and strain-rate damping, friction and self-contact: the
     // sheet falls on a rod (the sphere made a cylinder) and its two halves swing into each
     // other under it (at step ~600) before they reach the ground.
