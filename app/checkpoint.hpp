@@ -15,7 +15,7 @@
 namespace hmps {
 
 // 1: the first layout (docs/checkpoint.md).
-inline constexpr std::uint32_t checkpoint_format_version = 1;
+inline constexpr std::uint32_t checkpoint_format_version = 2;
 
 // Which model a checkpoint belongs to, and how to build it again.
 struct CheckpointIdentity {

@@ -199,9 +199,9 @@ void Run::fail(const std::string& what) {
 
 namespace {
 
-// Every array of the State, derived ones (forces, slave energies and work, the contact hash)
-// included: a restored state then steps on exactly as the saved one would have, whatever the
-// engine reads from the previous step.
+// Every array of the State, derived ones (forces, slave energies and work) included: a
+// restored state then steps on exactly as the saved one would have, whatever the engine reads
+// from the previous step. The two memos named below are left out and rebuilt.
 // StateRef is State or const State.
 template <class StateRef, class Visit> void visit_state_arrays(StateRef& state, Visit visit) {
     visit("state.position", state.position);
@@ -224,10 +224,8 @@ template <class StateRef, class Visit> void visit_state_arrays(StateRef& state, 
     visit("state.entry_director_work", state.entry_director_work);
     visit("state.contact_energy", state.contact_energy);
     visit("state.contact_normal_force", state.contact_normal_force);
-    visit("state.hash_cell", state.hash_cell);
-    visit("state.hash_bucket", state.hash_bucket);
-    visit("state.hash_start", state.hash_start);
-    visit("state.hash_master", state.hash_master);
+    // Not the self-contact hash and candidate lists: a restored state rebuilds them, and the
+    // forces do not depend on when they were built (self_contact.hpp).
 }
 
 } // namespace
@@ -264,6 +262,9 @@ void Run::restore(const ArchiveReader& archive) {
                              "; allowed: a checkpoint of this scene with these overrides");
         values = std::move(saved);
     });
+    // What the file leaves out is derived again from what it holds.
+    state.previous_strain_valid = false;
+    state.contact_list_reach = 0.0;
     record_.restore(archive);
     state_ = std::move(state);
     // The restored forces are the saved run's, without this spring's last pull.

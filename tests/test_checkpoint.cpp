@@ -159,7 +159,8 @@ TEST_CASE("a checkpoint of another scene or lattice is refused naming what diffe
     CHECK_THROWS_WITH(block.restore(reader_of(shell)), Contains("a checkpoint of a shell scene"));
     ArchiveWriter archive(checkpoint_format_version);
     add_identity(archive, identity);
-    const CheckpointIdentity read = read_identity(ArchiveReader(archive.bytes(), "c", 1));
+    const CheckpointIdentity read =
+        read_identity(ArchiveReader(archive.bytes(), "c", checkpoint_format_version));
     CHECK(read.scene_file == fs::path(cantilever_path).lexically_normal().string());
     CHECK(read.overrides == std::vector<std::string>{"shell.spacing=1"});
     CHECK(read.until == 1.0);
