@@ -48,7 +48,7 @@ target_link_libraries(hmps_app PUBLIC hmps_engine tomlplusplus::tomlplusplus)
 # The hmps_version target runs cmake/version.cmake at every build, which rewrites the generated
 # source only when `git describe --always --dirty` changes: a new HEAD or an edited tree relinks
 # hmps without a reconfigure, an unchanged one recompiles nothing.
-set(HMPS_VERSION "0.12.0")
+set(HMPS_VERSION "0.13.0")
 set(HMPS_VERSION_SOURCE ${CMAKE_BINARY_DIR}/generated/version.cpp)
 add_custom_target(hmps_version
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DVERSION=${HMPS_VERSION}
