@@ -32,6 +32,20 @@ void set_threads(const CommandOptions& options) {
     if (options.threads) omp_set_num_threads(*options.threads);
 }
 
+// Without --threads, a run steps on one thread below step_split_masters masters: such a
+// step (under 2 ms on one core) is too small to split on a shared machine, where a thread
+// waiting at a barrier for a busy core costs more than the half step it saves (the
+// cantilever's 961 masters to t = 5 s: 0.30 s on one thread, 0.57 s on two while two other
+// jobs ran; 0.22 s and 0.19 s on a quiet machine). Larger runs take every core.
+constexpr int step_split_masters = 10000;
+
+void set_stepping_threads(const CommandOptions& options, const Session& session) {
+    if (options.threads) return;
+    const int masters =
+        session.solid() ? session.solid_run().model().masters : session.run().model().masters;
+    omp_set_num_threads(masters < step_split_masters ? 1 : omp_get_num_procs());
+}
+
 // The commands that draw step the engine on one thread unless --threads says otherwise: the
 // software rasteriser and ffmpeg keep both cores busy, and an OpenMP team waiting at its
 // barriers for a busy core steps slower than one thread (cantilever at 1280x720: 0.6 ms a
@@ -258,6 +272,7 @@ int execute_resume(const CommandOptions& options, const Console& console) {
     Session session(saved.identity.scene_file, saved.identity.overrides,
                     options.until ? options.until : saved.identity.until);
     session.restore(read_checkpoint(saved.last()));
+    set_stepping_threads(options, session);
     // The run's own output directory, unless --out moves the rest of it elsewhere.
     const fs::path given = *options.resume;
     const fs::path original = saved.directory == checkpoint_directory(given)
@@ -284,6 +299,7 @@ int execute_run(const CommandOptions& options, const Console& console) {
         if (scene.static_solve) return execute_static(options, console, scene);
     }
     Session session(options.scene, options.overrides, options.until);
+    set_stepping_threads(options, session);
     if (options.replay) session.replay(read_changes(*options.replay), *options.replay);
     const fs::path directory = run_output_directory(options, session);
     if (options.checkpoint_interval && *options.checkpoint_interval < session.settings().dt)

@@ -1,7 +1,9 @@
-// The hmps executable: everything lives in hmps_app; this installs the SIGINT and SIGTERM
-// handlers (a clean stop at the end of the current step) and guards against crashes.
+// The hmps executable: everything lives in hmps_app; this settles the OpenMP barrier policy,
+// installs the SIGINT and SIGTERM handlers (a clean stop at the end of the current step) and
+// guards against crashes.
 #include "cli.hpp"
 #include "interrupt.hpp"
+#include "openmp_environment.hpp"
 
 #include <exception>
 #include <iostream>
@@ -11,6 +13,7 @@
 #include <vector>
 
 int main(int argc, char** argv) {
+    hmps::settle_openmp_environment(argv);
     hmps::install_interrupt_handlers();
     try {
         const std::vector<std::string> arguments(argv + 1, argv + argc);

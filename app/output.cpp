@@ -66,6 +66,7 @@ std::string summary_json(const RunSummary& s) {
     json.key("rotary_inertia_reason").value(s.rotary_inertia_reason);
     json.key("director_hourglass").value(s.director_hourglass);
     json.key("threads").value(s.threads);
+    json.key("barrier_wait").value(s.barrier_wait);
     json.key("duration").value(s.duration);
     json.key("time_reached").value(s.time_reached);
     json.key("wall_s").value(s.wall_s);

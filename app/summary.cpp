@@ -1,6 +1,7 @@
 #include "summary.hpp"
 
 #include "number_format.hpp"
+#include "openmp_environment.hpp"
 #include "scene_setup.hpp"
 
 #include "engine/diagnostics.hpp"
@@ -27,6 +28,7 @@ void fill_common(RunSummary& summary, const Scene& scene, const RunRecord& recor
     summary.dt_stable = facts.dt_stable;
     summary.safety = scene.safety;
     summary.threads = facts.threads;
+    summary.barrier_wait = barrier_wait();
     summary.duration = facts.end_time;
     summary.time_reached = time;
     summary.wall_s = facts.wall_s;

@@ -53,6 +53,7 @@ struct RunSummary {
     std::string rotary_inertia_reason; // "auto: h < spacing", "set in the scene", ...
     bool director_hourglass = false;
     int threads = 1;
+    std::string barrier_wait;  // the OpenMP barrier policy (openmp_environment.hpp)
     double duration = 0.0;     // requested end time (s)
     double time_reached = 0.0; // s
     double wall_s = 0.0;

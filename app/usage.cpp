@@ -25,7 +25,8 @@ const char* const quiet_help_options = "  --quiet          no progress bar, no s
                                        "  --help           this text\n";
 
 const char* const run_threads_option =
-    "  --threads N      OpenMP threads (N >= 1; default: OpenMP's choice); results are\n"
+    "  --threads N      OpenMP threads (N >= 1; default: 1 below 10 000 masters, where a\n"
+    "                   step is too small to split, else every core); results are\n"
     "                   bit-identical for any N\n";
 
 const char* const drawing_threads_option =
