@@ -13,7 +13,7 @@
 #include <vector>
 
 int main(int argc, char** argv) {
-    hmps::settle_openmp_environment(argv);
+    hmps::settle_openmp_environment(argc, argv);
     hmps::install_interrupt_handlers();
     try {
         const std::vector<std::string> arguments(argv + 1, argv + argc);

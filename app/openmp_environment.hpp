@@ -13,10 +13,16 @@ namespace hmps {
 // two other jobs ran: 0.57 s at the default, 0.30 s at 1 000, 0.30 s on one thread).
 inline constexpr const char* barrier_spin_count = "1000";
 
-// When neither GOMP_SPINCOUNT nor OMP_WAIT_POLICY is set: sets GOMP_SPINCOUNT and executes
-// this program again with the same arguments (does not return). Otherwise, or when that
-// fails, returns and the run goes on with what the environment says.
-void settle_openmp_environment(char** argv);
+// Whether a command line may step on more than one thread: `run` and `serve` (whose default
+// takes every core for a large run) or any command given --threads N with N >= 2. The others
+// step on one thread and never wait at a barrier.
+bool may_use_threads(int argc, char** argv);
+
+// When neither GOMP_SPINCOUNT nor OMP_WAIT_POLICY is set and the command may use threads:
+// sets GOMP_SPINCOUNT and executes this program again with the same arguments (does not
+// return; the start-up, some 60 ms of loading the libraries, is paid twice). Otherwise, or
+// when that fails, returns and the run goes on with what the environment says.
+void settle_openmp_environment(int argc, char** argv);
 
 // The barrier policy this process's libgomp read: "GOMP_SPINCOUNT=N", "OMP_WAIT_POLICY=P"
 // (both, comma-separated, when both are set) or "libgomp default".

@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 using namespace hmps;
 using namespace hmps::test;
@@ -40,6 +41,23 @@ TEST_CASE("hmps spins briefly at its barriers unless the environment says otherw
           "OMP_WAIT_POLICY=passive");
     CHECK(run_cantilever(directory, clean + " GOMP_SPINCOUNT=7")["barrier_wait"].string ==
           "GOMP_SPINCOUNT=7");
+}
+
+TEST_CASE("only a command that may step on several threads starts itself again", "[cli][threads]") {
+    const auto may = [](std::vector<std::string> words) {
+        std::vector<char*> argv;
+        for (std::string& word : words)
+            argv.push_back(word.data());
+        return may_use_threads(static_cast<int>(argv.size()), argv.data());
+    };
+    CHECK(may({"hmps", "run", "scene.toml"}));
+    CHECK(may({"hmps", "serve", "scene.toml"}));
+    CHECK(may({"hmps", "record", "scene.toml", "-o", "a.mp4", "--threads", "2"}));
+    CHECK(may({"hmps", "render", "scene.toml", "--threads=3"}));
+    CHECK_FALSE(may({"hmps", "record", "scene.toml", "-o", "a.mp4"}));
+    CHECK_FALSE(may({"hmps", "snapshot", "scene.toml", "--threads", "1"}));
+    CHECK_FALSE(may({"hmps", "--version"}));
+    CHECK_FALSE(may({"hmps", "render", "--threads"}));
 }
 
 TEST_CASE("the thread default picks one thread for the 961-master cantilever, and --threads "
