@@ -7,8 +7,7 @@
 namespace hmps {
 
 bool may_use_threads(int argc, char** argv) {
-    if (argc > 1 && (std::strcmp(argv[1], "run") == 0 || std::strcmp(argv[1], "serve") == 0))
-        return true;
+    if (argc > 1 && std::strcmp(argv[1], "run") == 0) return true;
     for (int a = 1; a < argc; ++a) {
         const char* value = nullptr;
         if (std::strcmp(argv[a], "--threads") == 0 && a + 1 < argc)

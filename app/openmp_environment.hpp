@@ -13,9 +13,9 @@ namespace hmps {
 // two other jobs ran: 0.57 s at the default, 0.30 s at 1 000, 0.30 s on one thread).
 inline constexpr const char* barrier_spin_count = "1000";
 
-// Whether a command line may step on more than one thread: `run` and `serve` (whose default
-// takes every core for a large run) or any command given --threads N with N >= 2. The others
-// step on one thread and never wait at a barrier.
+// Whether a command line may step on more than one thread: `run` (whose default takes every
+// core for a large run) or any command given --threads N with N >= 2. The others step on one
+// thread by default and never wait at a barrier.
 bool may_use_threads(int argc, char** argv);
 
 // When neither GOMP_SPINCOUNT nor OMP_WAIT_POLICY is set and the command may use threads:

@@ -51,7 +51,8 @@ TEST_CASE("only a command that may step on several threads starts itself again",
         return may_use_threads(static_cast<int>(argv.size()), argv.data());
     };
     CHECK(may({"hmps", "run", "scene.toml"}));
-    CHECK(may({"hmps", "serve", "scene.toml"}));
+    CHECK(may({"hmps", "serve", "scene.toml", "--threads", "2"}));
+    CHECK_FALSE(may({"hmps", "serve", "scene.toml"}));
     CHECK(may({"hmps", "record", "scene.toml", "-o", "a.mp4", "--threads", "2"}));
     CHECK(may({"hmps", "render", "scene.toml", "--threads=3"}));
     CHECK_FALSE(may({"hmps", "record", "scene.toml", "-o", "a.mp4"}));
