@@ -57,14 +57,10 @@ void viscous_slave_pass(const Model& model, State& state, double dt) {
     if (!state.previous_strain_valid) {
         // The measures at the step's start, from the remembered configuration.
 #pragma omp parallel for schedule(static)
-        for (int s = 0; s < model.slaves; ++s) {
-            const kernel::SlaveGradients start =
-                kernel::gradients(model, state.previous_position, state.previous_director, s);
-            double ds[3];
-            kernel::slave_director(model, start, ds);
-            kernel::store_measures(kernel::measures(model, s, start, ds),
-                                   &state.previous_strain[strain_measures * s]);
-        }
+        for (int s = 0; s < model.slaves; ++s)
+            kernel::store_measures(
+                kernel::slave_measures(model, state.previous_position, state.previous_director, s),
+                &state.previous_strain[strain_measures * s]);
     }
 #pragma omp parallel
     kernel::viscous_slave_loop(model, state, model.options.damping.strain_rate / dt);

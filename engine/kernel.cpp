@@ -8,7 +8,12 @@
 namespace hmps::kernel {
 
 SlaveMeasures slave_measures(const Model& model, const State& state, int slave) {
-    const SlaveGradients q = gradients(model, state.position, state.director, slave);
+    return slave_measures(model, state.position, state.director, slave);
+}
+
+SlaveMeasures slave_measures(const Model& model, const std::vector<double>& position,
+                             const std::vector<double>& director, int slave) {
+    const SlaveGradients q = gradients(model, position, director, slave);
     double ds[3];
     slave_director(model, q, ds);
     return measures(model, slave, q, ds);
@@ -221,8 +226,8 @@ template <bool viscous>
         for (int c = 0; c < strain_measures; ++c)
             start[c] = per_slave(state.previous_strain, strain_measures, slaves, c);
         add_viscous_resultants(model, m, start, shear_weight, area, viscous_factor, r, dissipation);
-        const Lanes now[strain_measures] = {m.eps[0], m.eps[1], m.eps[2], m.gam[0],
-                                            m.gam[1], m.kap[0], m.kap[1], m.kap[2]};
+        Lanes now[strain_measures];
+        store_measures(m, now);
         for (int l = 0; l < lane_count; ++l) {
             state.slave_dissipation[slaves[l]] = dissipation[l];
             for (int c = 0; c < strain_measures; ++c)

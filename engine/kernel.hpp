@@ -256,6 +256,10 @@ inline SlaveMeasures measures(const Model& model, int s, const SlaveGradients& q
 }
 
 SlaveMeasures slave_measures(const Model& model, const State& state, int slave);
+// The same from any positions and directors (3 per master), as the viscous pass's
+// remembered start of the step.
+SlaveMeasures slave_measures(const Model& model, const std::vector<double>& position,
+                             const std::vector<double>& director, int slave);
 
 // Plane-stress resultant C [(1 - nu) e + nu tr(e) I] of a symmetric (11, 22, 12) measure:
 // N from eps with C = membrane_stiffness, M from kap with C = bending_stiffness.
@@ -465,7 +469,7 @@ void slave_loop(const Model& model, State& state);
 void viscous_slave_loop(const Model& model, State& state, double viscous_factor);
 
 // A slave's measures as State::previous_strain holds them (strain_measures values).
-inline void store_measures(const SlaveMeasures& m, double* out) {
+template <class T> inline void store_measures(const BasicSlaveMeasures<T>& m, T* out) {
     for (int k = 0; k < 3; ++k) {
         out[k] = m.eps[k];
         out[5 + k] = m.kap[k];
